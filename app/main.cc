@@ -1,0 +1,34 @@
+// mirrortrack: camera-based finger tracking on ordinary displays.
+// One executable, subcommands per shared/spec/README.md.
+
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "app/cli_simulate.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"mirrortrack: finger tracking over a glossy display from its mirror reflections, and a depth-camera "
+               "hand tracker"};
+  app.set_version_flag("--version", "mirrortrack 0.1.0");
+  app.require_subcommand(0, 1);
+  int exit_code = 0;
+  mt::cli::AddSimulateCommand(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;  // bad command line is bad input
+  }
+  if (app.get_subcommands().empty()) {
+    std::cout << app.help() << std::endl;
+    return 0;
+  }
+  return exit_code;
+}

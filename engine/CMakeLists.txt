@@ -1,0 +1,16 @@
+# The tracking engine: OpenCV + Eigen + the standard library only. No target
+# here may link ImGui, GLFW or OpenGL.
+
+mt_add_library(mt_core
+  SOURCES core/error.cc core/camera.cc
+  DEPS opencv_core opencv_calib3d Eigen3::Eigen)
+
+mt_add_library(mt_io
+  SOURCES io/atomic_file.cc io/json_cursor.cc io/box_file.cc io/clicks_file.cc
+          io/calibration_file.cc io/csv.cc io/session.cc io/source.cc io/recorder.cc
+  DEPS mt_core opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json Threads::Threads)
+
+mt_add_library(mt_sim
+  SOURCES sim/rig.cc sim/scene.cc sim/ray_scene.cc sim/renderer.cc sim/session_writer.cc
+          sim/box_clicks.cc sim/depth_hand.cc sim/sim_source.cc
+  DEPS mt_io opencv_imgproc)

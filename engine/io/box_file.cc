@@ -1,0 +1,94 @@
+#include "engine/io/box_file.h"
+
+#include <Eigen/Dense>
+
+#include "engine/io/atomic_file.h"
+#include "engine/io/json_cursor.h"
+
+namespace mt {
+
+bool CalibrationBox::IsCoplanar(double tol_mm) const {
+  const size_t n = points_in_display.size();
+  if (n < 4) return true;
+  Eigen::MatrixXd A(n, 3);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < n; ++i) mean += Eigen::Vector3d(points_in_display[i].x, points_in_display[i].y, points_in_display[i].z);
+  mean /= static_cast<double>(n);
+  for (size_t i = 0; i < n; ++i)
+    A.row(i) = Eigen::Vector3d(points_in_display[i].x, points_in_display[i].y, points_in_display[i].z) - mean;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
+  // smallest singular value / sqrt(n) is the RMS distance from the best plane
+  return svd.singularValues()(2) / std::sqrt(static_cast<double>(n)) <= tol_mm;
+}
+
+CalibrationBox ParseBoxJson(const std::string& text, const std::string& file_name) {
+  const nlohmann::json j = JsonCursor::ParseText(text, file_name);
+  JsonCursor root(j, file_name);
+  CalibrationBox box;
+  box.name = root.Has("name") ? root.Get("name").String() : "";
+  if (root.Has("units") && root.Get("units").String() != "mm") root.Get("units").Fail("expected \"mm\"");
+  JsonCursor pts = root.Get("points");
+  for (size_t i = 0; i < pts.Size(); ++i) box.points_in_display.push_back(pts.At(i).Point3());
+  if (box.points_in_display.size() < 5) pts.Fail("at least 5 points are needed");
+  if (root.Has("labels")) {
+    JsonCursor labels = root.Get("labels");
+    if (labels.Size() != box.points_in_display.size()) labels.Fail("expected one label per point");
+    for (size_t i = 0; i < labels.Size(); ++i) box.labels.push_back(labels.At(i).String());
+  }
+  if (root.Has("display")) {
+    JsonCursor d = root.Get("display");
+    DisplayGeometry g{d.Get("width_mm").Number(), d.Get("height_mm").Number()};
+    if (g.width_mm <= 0) d.Get("width_mm").Fail("must be positive");
+    if (g.height_mm <= 0) d.Get("height_mm").Fail("must be positive");
+    box.display = g;
+  }
+  return box;
+}
+
+CalibrationBox ReadBoxFile(const std::string& path) { return ParseBoxJson(ReadTextFile(path), path); }
+
+std::string BoxToJson(const CalibrationBox& box) {
+  nlohmann::json j;
+  j["name"] = box.name;
+  j["units"] = "mm";
+  j["points"] = nlohmann::json::array();
+  for (const auto& p : box.points_in_display) j["points"].push_back({p.x, p.y, p.z});
+  if (!box.labels.empty()) j["labels"] = box.labels;
+  if (box.display) j["display"] = {{"width_mm", box.display->width_mm}, {"height_mm", box.display->height_mm}};
+  return j.dump(2) + "\n";
+}
+
+void WriteBoxFile(const std::string& path, const CalibrationBox& box) { WriteFileAtomic(path, BoxToJson(box)); }
+
+CalibrationBox MakeFaceGridBox(const DisplayGeometry& display, cv::Vec3d size, cv::Point2d centre, int cols, int rows,
+                               const std::string& name, std::vector<cv::Vec3d>* normals) {
+  CalibrationBox box;
+  box.name = name;
+  box.display = display;
+  const double hx = size[0] / 2, hy = size[1] / 2;
+  const char faces[4] = {'S', 'E', 'N', 'W'};
+  const cv::Vec3d face_normals[4] = {{0, -1, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}};
+  for (int f = 0; f < 4; ++f)
+    for (int row = 0; row < rows; ++row)
+      for (int col = 0; col < cols; ++col) {
+        const double s = (col + 1.0) / (cols + 1.0);
+        const double z = size[2] * (row + 1.0) / (rows + 1.0);
+        double x = 0, y = 0;
+        switch (f) {
+          case 0: x = centre.x - hx + s * 2 * hx; y = centre.y - hy; break;
+          case 1: x = centre.x + hx; y = centre.y - hy + s * 2 * hy; break;
+          case 2: x = centre.x + hx - s * 2 * hx; y = centre.y + hy; break;
+          default: x = centre.x - hx; y = centre.y + hy - s * 2 * hy; break;
+        }
+        box.points_in_display.emplace_back(x, y, z);
+        box.labels.push_back(std::string(1, faces[f]) + std::to_string(row * cols + col + 1));
+        if (normals) normals->push_back(face_normals[f]);
+      }
+  return box;
+}
+
+CalibrationBox DefaultBox48(const DisplayGeometry& display) {
+  return MakeFaceGridBox(display, {160, 100, 60}, {display.width_mm / 2, display.height_mm / 2}, 4, 3, "box48");
+}
+
+}  // namespace mt

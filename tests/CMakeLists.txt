@@ -1,0 +1,15 @@
+include(GoogleTest)
+set(MT_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "shared reference data")
+
+mt_add_test(core_test SOURCES engine/core/camera_test.cc DEPS mt_core)
+mt_add_test(io_test
+  SOURCES engine/io/box_file_test.cc engine/io/clicks_file_test.cc engine/io/calibration_file_test.cc
+          engine/io/csv_test.cc engine/io/session_test.cc engine/io/source_test.cc engine/io/atomic_file_test.cc
+  DEPS mt_io)
+mt_add_test(sim_test
+  SOURCES engine/sim/rig_test.cc engine/sim/ray_scene_test.cc engine/sim/renderer_test.cc
+          engine/sim/session_writer_test.cc engine/sim/box_clicks_test.cc engine/sim/depth_hand_test.cc
+  DEPS mt_sim)
+mt_add_test(cli_test SOURCES app/cli_test.cc DEPS mt_io)
+target_compile_definitions(cli_test PRIVATE MT_EXE="$<TARGET_FILE:mirrortrack>")
+add_dependencies(cli_test mirrortrack)
