@@ -17,6 +17,10 @@ nlohmann::json JsonCursor::ParseText(const std::string& text, const std::string&
     size_t line = 1;
     for (size_t i = 0; i < e.byte && i < text.size(); ++i) line += text[i] == '\n';
     throw InputError(file, "line " + std::to_string(line), "invalid JSON");
+  } catch (const nlohmann::json::out_of_range&) {
+    // e.g. 1e999: JSON has no infinities, so an overflowing literal is the
+    // only way a non-finite number reaches us
+    throw InputError(file, "", "number out of range (non-finite values are not allowed)");
   }
 }
 

@@ -64,6 +64,8 @@ VideoFileSource::VideoFileSource(std::vector<std::string> names, const std::vect
   }
 }
 
+VideoFileSource::~VideoFileSource() = default;
+
 std::optional<FrameSet> VideoFileSource::Next() {
   if (frames_ >= 0 && next_ >= frames_) return std::nullopt;
   FrameSet set;

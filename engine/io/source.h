@@ -60,6 +60,7 @@ class VideoFileSource : public FrameSource {
   // names[i] is the camera name of paths[i]. Throws InputError for a file
   // that cannot be opened.
   VideoFileSource(std::vector<std::string> names, const std::vector<std::string>& paths);
+  ~VideoFileSource() override;
   std::vector<std::string> CameraNames() const override { return names_; }
   int FrameCount() const override { return frames_; }
   std::optional<FrameSet> Next() override;
