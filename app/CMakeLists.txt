@@ -7,3 +7,12 @@ mt_add_library(mt_cli
 add_executable(mirrortrack main.cc)
 target_link_libraries(mirrortrack PRIVATE mt_cli)
 mt_target_defaults(mirrortrack)
+
+if(MIRRORTRACK_GUI)
+  mt_add_library(mt_gui
+    SOURCES gui/backend_glfw.cc gui/backend_osmesa.cc gui/osmesa_context.cc gui/frame_pump.cc gui/app_state.cc gui/status_panel.cc
+            gui/camera_panel.cc gui/display_map_panel.cc gui/layout.cc gui/gui_main.cc cli_gui.cc
+    DEPS mt_cli mt_sim mt_widgets PkgConfig::OSMESA glfw)
+  target_link_libraries(mirrortrack PRIVATE mt_gui)
+  target_compile_definitions(mirrortrack PRIVATE MT_WITH_GUI)
+endif()

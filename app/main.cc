@@ -6,6 +6,9 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli_simulate.h"
+#ifdef MT_WITH_GUI
+#include "app/cli_gui.h"
+#endif
 
 int main(int argc, char** argv) {
   CLI::App app{"mirrortrack: finger tracking over a glossy display from its mirror reflections, and a depth-camera "
@@ -14,6 +17,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   int exit_code = 0;
   mt::cli::AddSimulateCommand(app, exit_code);
+#ifdef MT_WITH_GUI
+  mt::cli::AddGuiCommands(app, exit_code);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -27,8 +33,12 @@ int main(int argc, char** argv) {
     return 2;  // bad command line is bad input
   }
   if (app.get_subcommands().empty()) {
+#ifdef MT_WITH_GUI
+    return mt::cli::RunGuiDefault();  // `mirrortrack` alone: the tool on the simulated rig
+#else
     std::cout << app.help() << std::endl;
     return 0;
+#endif
   }
   return exit_code;
 }

@@ -13,3 +13,9 @@ mt_add_test(sim_test
 mt_add_test(cli_test SOURCES app/cli_test.cc DEPS mt_io)
 target_compile_definitions(cli_test PRIVATE MT_EXE="$<TARGET_FILE:mirrortrack>")
 add_dependencies(cli_test mirrortrack)
+
+if(MIRRORTRACK_GUI)
+  mt_add_test(gui_test SOURCES app/snapshot_test.cc app/gui_window_test.cc DEPS mt_gui)
+  target_compile_definitions(gui_test PRIVATE MT_EXE="$<TARGET_FILE:mirrortrack>")
+  add_dependencies(gui_test mirrortrack)
+endif()

@@ -21,6 +21,10 @@ double SphereT(const Ray& r, const cv::Vec3d& c, double radius, double t_min, do
 }  // namespace
 
 double IntersectCapsule(const Ray& ray, const Capsule& c, double t_min, double t_max, cv::Vec3d* normal) {
+  // The capsule lies inside the infinite cylinder around its axis, so a ray
+  // that misses that cylinder misses the capsule, and where the ray enters
+  // the cylinder within the segment is its first hit; otherwise only the cap
+  // on that side can be hit.
   const cv::Vec3d ba = c.b - c.a;
   const cv::Vec3d oa = ray.origin - c.a;
   const double baba = ba.dot(ba);
@@ -29,36 +33,60 @@ double IntersectCapsule(const Ray& ray, const Capsule& c, double t_min, double t
   const double rdoa = ray.dir.dot(oa);
   const double oaoa = oa.dot(oa);
   const double r2 = c.radius_mm * c.radius_mm;
-  // Infinite cylinder around the axis, then clip to the segment; caps are spheres.
-  double best = kNoHit;
+  double t = kNoHit;
   const double A = baba - bard * bard;
-  if (A > 1e-12) {
+  if (A > 1e-12 * baba) {
     const double B = baba * rdoa - baoa * bard;
     const double C = baba * oaoa - baoa * baoa - r2 * baba;
     const double disc = B * B - A * C;
-    if (disc >= 0) {
-      const double s = std::sqrt(disc);
-      for (double t : {(-B - s) / A, (-B + s) / A}) {
-        if (t <= t_min || t >= t_max) continue;
-        const double y = baoa + t * bard;
-        if (y > 0 && y < baba) {
-          best = t;
-          break;
-        }
-      }
+    if (disc < 0) return kNoHit;
+    const double tc = (-B - std::sqrt(disc)) / A;
+    const double y = baoa + tc * bard;
+    if (y > 0 && y < baba) {
+      t = tc;
+    } else {
+      t = SphereT(ray, y <= 0 ? c.a : c.b, c.radius_mm, t_min, t_max);
     }
+  } else {
+    // the ray runs along the axis: only the caps can be met
+    t = std::min(SphereT(ray, c.a, c.radius_mm, t_min, t_max), SphereT(ray, c.b, c.radius_mm, t_min, t_max));
   }
-  const double ta = SphereT(ray, c.a, c.radius_mm, t_min, std::min(best, t_max));
-  const double tb = SphereT(ray, c.b, c.radius_mm, t_min, std::min(best, t_max));
-  best = std::min({best, ta, tb});
-  if (best == kNoHit) return kNoHit;
+  if (!(t > t_min && t < t_max)) return kNoHit;
   if (normal) {
-    const cv::Vec3d p = ray.origin + best * ray.dir;
+    const cv::Vec3d p = ray.origin + t * ray.dir;
     const double h = std::clamp((p - c.a).dot(ba) / baba, 0.0, 1.0);
     cv::Vec3d n = p - (c.a + h * ba);
     *normal = n / std::max(1e-12, cv::norm(n));
   }
-  return best;
+  return t;
+}
+
+CapsuleFromOrigin::CapsuleFromOrigin(const Capsule& c, const cv::Vec3d& origin)
+    : c_(&c), origin_(origin), ba_(c.b - c.a), oa_(origin - c.a) {
+  baba_ = ba_.dot(ba_);
+  baoa_ = ba_.dot(oa_);
+  oaoa_ = oa_.dot(oa_);
+  r2_ = c.radius_mm * c.radius_mm;
+  C_ = baba_ * oaoa_ - baoa_ * baoa_ - r2_ * baba_;
+}
+
+double CapsuleFromOrigin::Intersect(const cv::Vec3d& dir, double t_min, double t_max, cv::Vec3d* normal) const {
+  const double bard = ba_.dot(dir);
+  const double A = baba_ - bard * bard;
+  if (A <= 1e-12 * baba_) return IntersectCapsule(Ray{origin_, dir}, *c_, t_min, t_max, normal);
+  const double B = baba_ * oa_.dot(dir) - baoa_ * bard;
+  const double disc = B * B - A * C_;
+  if (disc < 0) return kNoHit;
+  const double tc = (-B - std::sqrt(disc)) / A;
+  const double y = baoa_ + tc * bard;
+  if (y <= 0 || y >= baba_) return IntersectCapsule(Ray{origin_, dir}, *c_, t_min, t_max, normal);
+  if (!(tc > t_min && tc < t_max)) return kNoHit;
+  if (normal) {
+    const cv::Vec3d p = origin_ + tc * dir;
+    cv::Vec3d n = p - (c_->a + (y / baba_) * ba_);
+    *normal = n / std::max(1e-12, cv::norm(n));
+  }
+  return tc;
 }
 
 double IntersectAabb(const Ray& ray, const Aabb& box, double t_min, double t_max, cv::Vec3d* normal) {

@@ -37,6 +37,19 @@ struct Aabb {
 // On a hit, *normal is the outward unit normal.
 double IntersectCapsule(const Ray& ray, const Capsule& c, double t_min, double t_max, cv::Vec3d* normal);
 
+// IntersectCapsule for many rays from one origin (a camera centre): the terms
+// that depend only on the origin are computed once. Same results.
+class CapsuleFromOrigin {
+ public:
+  CapsuleFromOrigin(const Capsule& c, const cv::Vec3d& origin);
+  double Intersect(const cv::Vec3d& dir, double t_min, double t_max, cv::Vec3d* normal) const;
+
+ private:
+  const Capsule* c_;
+  cv::Vec3d origin_, ba_, oa_;
+  double baba_, baoa_, oaoa_, r2_, C_;
+};
+
 // Nearest entering t in (t_min, t_max) for the box seen from outside, or
 // kNoHit. *normal is the face normal.
 double IntersectAabb(const Ray& ray, const Aabb& box, double t_min, double t_max, cv::Vec3d* normal);

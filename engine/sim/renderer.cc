@@ -191,108 +191,135 @@ cv::Vec3f MirrorRenderer::TraceStatic(const Ray& ray, int depth, double* t_hit, 
   return Lambert(cv::Vec3f(0.22f, 0.35f, 0.5f) * grain, n);
 }
 
-cv::Rect MirrorRenderer::ScreenRect(int cam, const Capsule& c, bool mirrored) const {
+cv::Range MirrorRenderer::MarkCoverage(int cam, const Capsule& c, bool mirrored, int bit, cv::Mat& masks) const {
   const CameraModel& m = rig_.cameras[cam];
-  const cv::Rect full(0, 0, m.image_size.width, m.image_size.height);
-  const Aabb b = BoundsOf(c);
-  std::vector<cv::Point3d> corners;
-  for (int k = 0; k < 8; ++k) {
-    cv::Point3d p(k & 1 ? b.hi[0] : b.lo[0], k & 2 ? b.hi[1] : b.lo[1], k & 4 ? b.hi[2] : b.lo[2]);
-    if (mirrored) p.z = -p.z;
-    if (m.ToCamera(p)[2] < 5) return full;  // reaches behind the camera: trace everything
-    corners.push_back(p);
+  const int w = m.image_size.width, h = m.image_size.height;
+  const uint16_t flag = static_cast<uint16_t>(1u << bit);
+  cv::Vec3d a = c.a, b = c.b;
+  if (mirrored) {
+    a = Mirror(a);
+    b = Mirror(b);
   }
-  // Project without distortion, then pad.
-  double x0 = 1e18, y0 = 1e18, x1 = -1e18, y1 = -1e18;
-  for (const auto& p : corners) {
-    const cv::Vec3d q = m.ToCamera(p);
-    const double u = m.camera_matrix(0, 0) * q[0] / q[2] + m.camera_matrix(0, 2);
-    const double v = m.camera_matrix(1, 1) * q[1] / q[2] + m.camera_matrix(1, 2);
-    x0 = std::min(x0, u);
-    y0 = std::min(y0, v);
-    x1 = std::max(x1, u);
-    y1 = std::max(y1, v);
+  // Spheres of radius 1.03 r every r/2 along the axis cover the capsule; the
+  // discs they project to, widened by 15% and 3 px for distortion and
+  // rounding, cover its image.
+  // Clip the axis to where it is safely in front of the camera. What lies
+  // nearer can cover any part of the image: then mark everything.
+  const double z_min = c.radius_mm * 1.5 + 5;
+  auto depth = [&](const cv::Vec3d& p) { return m.ToCamera(cv::Point3d(p[0], p[1], p[2]))[2]; };
+  const double za = depth(a), zb = depth(b);
+  if (za < z_min && zb < z_min) {
+    if (za > -c.radius_mm || zb > -c.radius_mm) {  // beside the camera
+      masks.forEach<uint16_t>([flag](uint16_t& v, const int*) { v |= flag; });
+      return cv::Range(0, h);
+    }
+    return cv::Range(0, 0);  // wholly behind it
   }
-  // Distortion moves points by a few pixels at these coefficients.
-  const double pad = 0.02 * std::max(m.image_size.width, m.image_size.height) + 3;
-  cv::Rect r(cv::Point(static_cast<int>(std::floor(std::max(-1e6, x0 - pad))), static_cast<int>(std::floor(std::max(-1e6, y0 - pad)))),
-             cv::Point(static_cast<int>(std::ceil(std::min(1e6, x1 + pad))), static_cast<int>(std::ceil(std::min(1e6, y1 + pad)))));
-  return r & full;
+  if (za < z_min || zb < z_min) {
+    if (std::min(za, zb) > -c.radius_mm) {
+      masks.forEach<uint16_t>([flag](uint16_t& v, const int*) { v |= flag; });
+      return cv::Range(0, h);
+    }
+    // the part behind the camera plane is invisible; keep the front part
+    const double t = (z_min - za) / (zb - za);
+    if (za < z_min) a = a + t * (b - a);
+    else b = a + t * (b - a);
+  }
+  const double len = cv::norm(b - a);
+  const int n = static_cast<int>(std::ceil(len / (0.5 * c.radius_mm))) + 1;
+  std::vector<cv::Point3d> centres;
+  std::vector<double> radius_px;
+  const double f = std::max(m.camera_matrix(0, 0), m.camera_matrix(1, 1));
+  for (int k = 0; k < n; ++k) {
+    const cv::Vec3d p = a + (n == 1 ? 0.0 : static_cast<double>(k) / (n - 1)) * (b - a);
+    centres.emplace_back(p[0], p[1], p[2]);
+    radius_px.push_back(f * c.radius_mm * 1.03 / std::max(depth(p), z_min) * 1.15 + 3);
+  }
+  const std::vector<cv::Point2d> px = m.Project(centres);
+  int y_lo = h, y_hi = 0;
+  for (size_t k = 0; k < px.size(); ++k) {
+    const double r = radius_px[k];
+    const int y0 = std::max(0, static_cast<int>(std::floor(px[k].y - r)));
+    const int y1 = std::min(h - 1, static_cast<int>(std::ceil(px[k].y + r)));
+    for (int y = y0; y <= y1; ++y) {
+      const double dy = y - px[k].y;
+      const double half = std::sqrt(std::max(0.0, r * r - dy * dy));
+      const int x0 = std::max(0, static_cast<int>(std::floor(px[k].x - half)));
+      const int x1 = std::min(w - 1, static_cast<int>(std::ceil(px[k].x + half)));
+      uint16_t* row = masks.ptr<uint16_t>(y);
+      for (int x = x0; x <= x1; ++x) row[x] |= flag;
+    }
+    if (y0 <= y1) {
+      y_lo = std::min(y_lo, y0);
+      y_hi = std::max(y_hi, y1 + 1);
+    }
+  }
+  return y_lo < y_hi ? cv::Range(y_lo, y_hi) : cv::Range(0, 0);
 }
 
 cv::Mat MirrorRenderer::Render(int cam, const SceneState& scene, int frame) const {
   const CameraCache& cc = cache_[cam];
   cv::Mat img = cc.static_bgr.clone();
   const int w = img.cols, h = img.rows;
-  // rects[i] for the capsule itself, mirror_rects[i] for its image in the glass
-  std::vector<cv::Rect> rects, mirror_rects, all;
-  for (const auto& c : scene.capsules) {
-    rects.push_back(ScreenRect(cam, c, false));
-    mirror_rects.push_back(ScreenRect(cam, c, true));
+  const size_t n = std::min<size_t>(scene.capsules.size(), 16);  // one mask bit each
+  // Which capsules each pixel's ray, and its reflection, may meet.
+  cv::Mat direct = cv::Mat::zeros(h, w, CV_16U), mirrored = cv::Mat::zeros(h, w, CV_16U);
+  int y_lo = h, y_hi = 0;
+  for (size_t i = 0; i < n; ++i) {
+    for (int mirror = 0; mirror < 2; ++mirror) {
+      const cv::Range r = MarkCoverage(cam, scene.capsules[i], mirror != 0, static_cast<int>(i), mirror ? mirrored : direct);
+      if (r.start < r.end) {
+        y_lo = std::min(y_lo, r.start);
+        y_hi = std::max(y_hi, r.end);
+      }
+    }
   }
-  all = rects;
-  all.insert(all.end(), mirror_rects.begin(), mirror_rects.end());
-  // Bounding spheres reject most capsules per ray with a dot and a cross product.
-  struct Bound {
-    cv::Vec3d centre;
-    double radius2;
-  };
-  std::vector<Bound> bounds;
-  for (const auto& c : scene.capsules) {
-    const double r = 0.5 * cv::norm(c.b - c.a) + c.radius_mm + 0.5;
-    bounds.push_back({0.5 * (c.a + c.b), r * r});
-  }
-  auto may_hit = [&](const Ray& r, size_t i) {
-    const cv::Vec3d oc = bounds[i].centre - r.origin;
-    const double along = oc.dot(r.dir);
-    return oc.dot(oc) - along * along <= bounds[i].radius2 && (along > 0 || oc.dot(oc) <= bounds[i].radius2);
-  };
-  cv::Mat visited = cv::Mat::zeros(h, w, CV_8U);
-  const Ray base{cc.centre, {}};
-  for (const cv::Rect& r : all) {
-    for (int y = r.y; y < r.y + r.height; ++y) {
-      uchar* vis = visited.ptr<uchar>(y);
-      const cv::Vec3f* dirs = cc.ray_dir.ptr<cv::Vec3f>(y);
-      for (int x = r.x; x < r.x + r.width; ++x) {
-        if (vis[x]) continue;
-        vis[x] = 1;
-        Ray ray = base;
-        ray.dir = cv::Vec3d(dirs[x]);
-        double best = cc.static_t.at<float>(y, x);
-        int hit = -1;
-        cv::Vec3d n, nt;
-        for (size_t i = 0; i < scene.capsules.size(); ++i) {
-          if (!rects[i].contains(cv::Point(x, y)) || !may_hit(ray, i)) continue;
-          const double t = IntersectCapsule(ray, scene.capsules[i], 1e-3, best, &nt);
-          if (t < best) {
-            best = t;
-            hit = static_cast<int>(i);
-            n = nt;
-          }
+  std::vector<CapsuleFromOrigin> from_camera;
+  for (size_t i = 0; i < n; ++i) from_camera.emplace_back(scene.capsules[i], cc.centre);
+  for (int y = y_lo; y < y_hi; ++y) {
+    const uint16_t* dm = direct.ptr<uint16_t>(y);
+    const uint16_t* mm = mirrored.ptr<uint16_t>(y);
+    const cv::Vec3f* dirs = cc.ray_dir.ptr<cv::Vec3f>(y);
+    cv::Vec3f* out_row = img.ptr<cv::Vec3f>(y);
+    const float* static_t = cc.static_t.ptr<float>(y);
+    const float* glass_t = cc.glass_t.ptr<float>(y);
+    for (int x = 0; x < w; ++x) {
+      if (!dm[x] && !mm[x]) continue;
+      const Ray ray{cc.centre, cv::Vec3d(dirs[x])};
+      double best = static_t[x];
+      int hit = -1;
+      cv::Vec3d nrm, nt;
+      for (uint16_t bits = dm[x]; bits; bits &= static_cast<uint16_t>(bits - 1)) {
+        const int i = __builtin_ctz(bits);
+        const double t = from_camera[i].Intersect(ray.dir, 1e-3, best, &nt);
+        if (t < best) {
+          best = t;
+          hit = i;
+          nrm = nt;
         }
-        if (hit >= 0) {
-          img.at<cv::Vec3f>(y, x) = ShadeCapsule(scene.capsules[hit], n);
-          continue;
+      }
+      if (hit >= 0) {
+        out_row[x] = ShadeCapsule(scene.capsules[hit], nrm);
+        continue;
+      }
+      const float gt = glass_t[x];
+      if (gt <= 0 || !mm[x]) continue;
+      // The glass mirrors what stands over it: follow the reflected ray.
+      const Ray refl{ray.origin + static_cast<double>(gt) * ray.dir, cv::Vec3d(ray.dir[0], ray.dir[1], -ray.dir[2])};
+      double rbest = cc.refl_t.at<float>(y, x);
+      int rhit = -1;
+      for (uint16_t bits = mm[x]; bits; bits &= static_cast<uint16_t>(bits - 1)) {
+        const int i = __builtin_ctz(bits);
+        const double t = IntersectCapsule(refl, scene.capsules[i], 1e-3, rbest, &nt);
+        if (t < rbest) {
+          rbest = t;
+          rhit = i;
+          nrm = nt;
         }
-        const float gt = cc.glass_t.at<float>(y, x);
-        if (gt <= 0) continue;
-        // The glass mirrors what stands over it: follow the reflected ray.
-        Ray refl{ray.origin + static_cast<double>(gt) * ray.dir, cv::Vec3d(ray.dir[0], ray.dir[1], -ray.dir[2])};
-        double rbest = cc.refl_t.at<float>(y, x);
-        int rhit = -1;
-        for (size_t i = 0; i < scene.capsules.size(); ++i) {
-          if (!mirror_rects[i].contains(cv::Point(x, y)) || !may_hit(refl, i)) continue;
-          const double t = IntersectCapsule(refl, scene.capsules[i], 1e-3, rbest, &nt);
-          if (t < rbest) {
-            rbest = t;
-            rhit = static_cast<int>(i);
-            n = nt;
-          }
-        }
-        if (rhit >= 0) {
-          const float R = cc.reflectance.at<float>(y, x);
-          img.at<cv::Vec3f>(y, x) = cc.emission.at<cv::Vec3f>(y, x) * (1 - R) + ShadeCapsule(scene.capsules[rhit], n) * R;
-        }
+      }
+      if (rhit >= 0) {
+        const float R = cc.reflectance.at<float>(y, x);
+        out_row[x] = cc.emission.at<cv::Vec3f>(y, x) * (1 - R) + ShadeCapsule(scene.capsules[rhit], nrm) * R;
       }
     }
   }

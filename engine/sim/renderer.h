@@ -60,9 +60,11 @@ class MirrorRenderer {
 
   cv::Vec3f TraceStatic(const Ray& ray, int depth, double* t_hit, double* glass_t, cv::Vec3f* emission,
                         float* reflectance, double* refl_t) const;
-  // Image rectangle that the capsule (mirrored = false) or its mirror image
-  // in the glass (mirrored = true) can cover.
-  cv::Rect ScreenRect(int cam, const Capsule& c, bool mirrored) const;
+  // Marks, in `masks` (CV_16U, one bit per capsule), the pixels that capsule
+  // `bit` (mirrored = false) or its mirror image in the glass (mirrored =
+  // true) can cover: the union of projected discs along the capsule's axis,
+  // conservative by a margin. Returns the rows touched.
+  cv::Range MarkCoverage(int cam, const Capsule& c, bool mirrored, int bit, cv::Mat& masks) const;
 
   Rig rig_;
   RenderOptions options_;

@@ -112,7 +112,8 @@ SceneState MirrorScene::At(double time_s) const {
     const cv::Vec3d fist_c = knuckle - 18.0 * fwd + cv::Vec3d(0, 0, -2);
     Capsule fist{fist_c - 20.0 * side, fist_c + 20.0 * side, 19, skin * 0.95f, static_cast<int>(h), 1};
     const cv::Vec3d wrist = fist_c - 40.0 * fwd + cv::Vec3d(0, 0, 18);
-    Capsule arm{wrist, wrist - 260.0 * fwd + cv::Vec3d(0, 0, 150), 27, skin * 0.9f, static_cast<int>(h), 2};
+    // the forearm rises steeply: the hand is raised to point down at the glass
+    Capsule arm{wrist, wrist + 230.0 * (-0.5 * fwd + cv::Vec3d(0, 0, 0.87)), 27, skin * 0.9f, static_cast<int>(h), 2};
     s.capsules.push_back(finger);
     s.capsules.push_back(fist);
     s.capsules.push_back(arm);

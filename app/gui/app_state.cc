@@ -1,0 +1,131 @@
+#include "app/gui/app_state.h"
+
+#include <chrono>
+
+namespace mt::gui {
+
+AppState::AppState(const AppOptions& o) : options_(o), playing_(o.playing) {
+  if (o.session_dir.empty()) {
+    sim::SimSourceOptions so;
+    so.seed = o.seed;
+    auto s = std::make_unique<sim::SimSource>(so);
+    sim_ = s.get();
+    calibration_ = s->rig().ToCalibration();
+    display_ = s->rig().display;
+    source_ = std::move(s);
+    source_label_ = "simulated rig (seed " + std::to_string(o.seed) + ")";
+  } else {
+    session_ = OpenSession(o.session_dir);
+    source_ = std::make_unique<SessionSource>(o.session_dir);
+    calibration_ = session_->calibration;
+    display_ = session_->info.display;
+    source_label_ = "session " + o.session_dir;
+  }
+  camera_names_ = source_->CameraNames();
+  textures_.resize(camera_names_.size());
+  marks_.resize(camera_names_.size());
+  view_states.resize(camera_names_.size());
+  if (o.background_fetch) pump_ = std::make_unique<FramePump>(source_.get());
+  Seek(0);
+}
+
+AppState::~AppState() = default;
+
+double AppState::fetch_ms() const { return pump_ ? pump_->last_fetch_ms() : sync_fetch_ms_; }
+
+void AppState::Seek(int index) {
+  const int n = frame_count();
+  if (n <= 0) return;
+  index = ((index % n) + n) % n;
+  if (pump_) {
+    pump_->Request(index);
+    return;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  if (source_->Seek(index)) {
+    if (auto set = source_->Next()) {
+      set->index = index;
+      sync_fetch_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      Show(std::move(*set));
+    }
+  }
+}
+
+void AppState::Update(double now_s) {
+  const double period = 1.0 / fps();
+  if (pump_) {
+    // A playback clock, not "one period after the last frame shown": the GUI
+    // checks only once per UI frame, and that rounding must not slow playback.
+    const bool due = !playing_ || next_due_s_ < 0 || now_s >= next_due_s_;
+    if (due) {
+      if (auto set = pump_->Take()) {
+        if (playing_ && last_shown_s_ >= 0) {
+          const double dt = now_s - last_shown_s_;
+          display_fps_ = display_fps_ == 0 ? 1.0 / dt : 0.9 * display_fps_ + 0.1 / std::max(dt, 1e-6);
+          if (now_s - next_due_s_ > period) dropped_ += static_cast<int>((now_s - next_due_s_) / period);
+        }
+        // fall behind by at most one period; then drop frames rather than lag
+        next_due_s_ = std::max(next_due_s_ < 0 ? now_s : next_due_s_, now_s - period) + period;
+        last_shown_s_ = now_s;
+        Show(std::move(*set));
+        if (playing_) pump_->Request(frame_index_ + 1 >= frame_count() ? 0 : frame_index_ + 1);
+      }
+    }
+    if (!playing_) next_due_s_ = -1;
+    if (playing_ && last_shown_s_ >= 0 && now_s - last_shown_s_ > 2.0) {
+      pump_->Request(frame_index_ + 1);  // recover if a request was lost (end of a session)
+      last_shown_s_ = now_s;
+    }
+  } else if (playing_) {
+    if (last_shown_s_ < 0 || now_s - last_shown_s_ >= period) {
+      last_shown_s_ = now_s;
+      Seek(frame_index_ + 1);
+    }
+  }
+}
+
+void AppState::Show(FrameSet set) {
+  current_ = std::move(set);
+  frame_index_ = current_.index;
+  for (size_t c = 0; c < current_.frames.size() && c < textures_.size(); ++c) {
+    const cv::Mat& img = current_.frames[c].image;
+    if (img.empty() || img.depth() != CV_8U) continue;
+    textures_[c].Upload(img.data, img.cols, img.rows, img.channels(), static_cast<int>(img.step));
+  }
+  ComputeMarks();
+}
+
+void AppState::ComputeMarks() {
+  for (auto& m : marks_) m.clear();
+  tips_.clear();
+  if (sim_) {
+    const sim::SceneState s = sim_->StateAt(frame_index_);
+    for (const auto& f : s.fingers) {
+      const cv::Vec3d t = f.TipPoint();
+      tips_.push_back({f.id, t[0], t[1], t[2], f.YawDeg(), f.Touching()});
+    }
+    for (size_t c = 0; c < camera_names_.size(); ++c)
+      for (const auto& v : sim_->renderer().Views(static_cast<int>(c), s)) {
+        bool touching = false;
+        for (const auto& f : s.fingers)
+          if (f.id == v.id) touching = f.Touching();
+        marks_[c].push_back({v.id, v.pixel.x, v.pixel.y, v.hidden, touching});
+      }
+    return;
+  }
+  if (!session_) return;
+  for (const auto& g : session_->groundtruth)
+    if (g.frame == frame_index_) tips_.push_back({g.id, g.x_mm, g.y_mm, g.z_mm, g.yaw_deg, g.touching});
+  for (const auto& v : session_->groundtruth_views) {
+    if (v.frame != frame_index_) continue;
+    for (size_t c = 0; c < camera_names_.size(); ++c)
+      if (camera_names_[c] == v.camera) {
+        bool touching = false;
+        for (const auto& g : session_->groundtruth)
+          if (g.frame == v.frame && g.id == v.id) touching = g.touching;
+        marks_[c].push_back({v.id, v.u, v.v, v.hidden, touching});
+      }
+  }
+}
+
+}  // namespace mt::gui

@@ -1,0 +1,51 @@
+#include <cstdio>
+
+#include "app/gui/panels.h"
+
+namespace mt::gui {
+
+void DrawStatusPanel(AppState& app, ImVec2 pos, ImVec2 size) {
+  ImGui::SetNextWindowPos(pos);
+  ImGui::SetNextWindowSize(size);
+  ImGui::Begin("Status", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                                      ImGuiWindowFlags_NoTitleBar);
+  if (ImGui::Button(app.playing() ? "Pause" : "Play ")) app.SetPlaying(!app.playing());
+  ImGui::SameLine();
+  if (ImGui::Button("<")) {
+    app.SetPlaying(false);
+    app.Step(-1);
+  }
+  ImGui::SameLine();
+  if (ImGui::Button(">")) {
+    app.SetPlaying(false);
+    app.Step(1);
+  }
+  ImGui::SameLine();
+  int frame = app.frame_index();
+  ImGui::SetNextItemWidth(320);
+  if (ImGui::SliderInt("frame", &frame, 0, std::max(0, app.frame_count() - 1))) {
+    app.SetPlaying(false);
+    app.Seek(frame);
+  }
+  ImGui::SameLine();
+  ImGui::Checkbox("ground truth", &app.show_groundtruth);
+  ImGui::SameLine();
+  ImGui::TextDisabled("|");
+  ImGui::SameLine();
+  ImGui::Text("%s", app.source_label().c_str());
+  if (app.show_timings())
+    ImGui::Text("source %.0f frames/s  shown %.1f frames/s  fetch %.1f ms  dropped %d  ui %.0f frames/s", app.fps(),
+                app.display_fps(), app.fetch_ms(), app.dropped_frames(), ImGui::GetIO().Framerate);
+  else
+    ImGui::Text("source %.0f frames/s  frame %d of %d", app.fps(), app.frame_index(), app.frame_count());
+  // cameras that failed on this frame
+  const FrameSet& cur = app.current();
+  for (size_t c = 0; c < cur.frames.size(); ++c) {
+    if (cur.frames[c].ok()) continue;
+    ImGui::SameLine();
+    ImGui::TextColored(ImVec4(1, 0.4f, 0.3f, 1), "%s: %s", app.camera_names()[c].c_str(), cur.frames[c].error.c_str());
+  }
+  ImGui::End();
+}
+
+}  // namespace mt::gui

@@ -1,0 +1,49 @@
+// The real program in a real window: under Xvfb, `mirrortrack gui` opens a
+// window on the simulated rig, keeps running, and a screenshot shows panes.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+bool Have(const char* tool) { return std::system((std::string("command -v ") + tool + " >/dev/null 2>&1").c_str()) == 0; }
+
+TEST(GuiWindow, OpensUnderXvfbAndKeepsRunning) {
+  if (!Have("Xvfb") || !Have("import")) GTEST_SKIP() << "Xvfb or ImageMagick not installed (cmake/setup.sh installs them)";
+  const int display = 90 + static_cast<int>(::getpid() % 9);
+  const std::string d = ":" + std::to_string(display);
+  const pid_t xvfb = fork();
+  if (xvfb == 0) {
+    execlp("Xvfb", "Xvfb", d.c_str(), "-screen", "0", "1440x900x24", "-nolisten", "tcp", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const auto shot = std::filesystem::path(MT_BINARY_DIR) / "gui_window.png";
+  std::filesystem::remove(shot);
+  // the program runs 6 s; the screenshot is taken at 4 s, while it is running
+  const std::string run = "DISPLAY=" + d + " " + MT_EXE + " gui --seconds 6 > /dev/null 2>&1 & pid=$!; sleep 4; " +
+                          "DISPLAY=" + d + " import -window root " + shot.string() + "; wait $pid";
+  const int status = std::system(("bash -c '" + run + "'").c_str());
+  kill(xvfb, SIGTERM);
+  waitpid(xvfb, nullptr, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const cv::Mat img = cv::imread(shot.string());
+  ASSERT_FALSE(img.empty()) << "no screenshot";
+  cv::Scalar mean, sd;
+  cv::meanStdDev(img, mean, sd);
+  EXPECT_GT(sd[0] + sd[1] + sd[2], 30) << "the window looks blank";
+}
+
+}  // namespace
