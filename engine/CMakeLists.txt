@@ -14,3 +14,8 @@ mt_add_library(mt_sim
   SOURCES sim/rig.cc sim/scene.cc sim/ray_scene.cc sim/renderer.cc sim/session_writer.cc
           sim/box_clicks.cc sim/depth_hand.cc sim/sim_source.cc
   DEPS mt_io opencv_imgproc)
+
+find_package(Ceres REQUIRED)
+mt_add_library(mt_calib
+  SOURCES calib/tsai_model.cc calib/tsai.cc
+  DEPS mt_io Ceres::ceres)

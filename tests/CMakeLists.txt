@@ -19,3 +19,11 @@ if(MIRRORTRACK_GUI)
   target_compile_definitions(gui_test PRIVATE MT_EXE="$<TARGET_FILE:mirrortrack>")
   add_dependencies(gui_test mirrortrack)
 endif()
+
+# Benchmarks: built with the tests, run by hand (see README), never asserted on.
+find_package(benchmark REQUIRED)
+add_executable(sim_bench bench/sim_bench.cc)
+target_link_libraries(sim_bench PRIVATE mt_sim benchmark::benchmark)
+mt_target_defaults(sim_bench)
+
+mt_add_test(calib_test SOURCES engine/calib/tsai_model_test.cc engine/calib/tsai_test.cc DEPS mt_calib)

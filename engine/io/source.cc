@@ -1,6 +1,7 @@
 #include "engine/io/source.h"
 
 #include <chrono>
+#include <filesystem>
 #include <future>
 
 #include <opencv2/videoio.hpp>
@@ -55,7 +56,10 @@ VideoFileSource::VideoFileSource(std::vector<std::string> names, const std::vect
   frames_ = -1;
   for (const auto& p : paths) {
     auto h = std::make_unique<VideoCaptureHolder>();
-    if (!h->cap.open(p)) throw InputError(p, "", "cannot open video file");
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(p, ec)) throw InputError(p, "", "no such video file");
+    // FFmpeg first: trying every backend would probe USB cameras for a file
+    if (!h->cap.open(p, cv::CAP_FFMPEG) && !h->cap.open(p)) throw InputError(p, "", "cannot open video file");
     const int n = static_cast<int>(h->cap.get(cv::CAP_PROP_FRAME_COUNT));
     frames_ = frames_ < 0 ? n : std::min(frames_, n);
     const double f = h->cap.get(cv::CAP_PROP_FPS);

@@ -33,7 +33,7 @@ TEST(LookAtRotation, IsARotationLookingAtTheTarget) {
 
 TEST(CameraModel, RayThroughProjectionPassesThroughThePoint) {
   const CameraModel c = TestCamera();
-  for (const cv::Point3d p : {cv::Point3d(100, 80, 0), cv::Point3d(400, 250, 35), cv::Point3d(260, 20, 12)}) {
+  for (const cv::Point3d& p : {cv::Point3d(100, 80, 0), cv::Point3d(400, 250, 35), cv::Point3d(260, 20, 12)}) {
     const cv::Point2d px = c.Project(p);
     ASSERT_TRUE(c.InImage(px));
     const cv::Vec3d d = c.RayInDisplay(px);

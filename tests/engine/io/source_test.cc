@@ -1,5 +1,7 @@
 #include "engine/io/source.h"
 
+#include <opencv2/videoio.hpp>
+
 #include <gtest/gtest.h>
 
 #include "engine/io/atomic_file.h"
@@ -88,7 +90,31 @@ TEST(SessionSource, PlaysARecordedSessionWithAMissingFrame) {
 
 TEST(VideoFileSource, UnopenableFileNamesIt) {
   const std::string msg = testing::InputErrorOf([] { VideoFileSource({"cam0"}, {"/nonexistent/v.avi"}); });
-  EXPECT_EQ(msg, "/nonexistent/v.avi: cannot open video file");
+  EXPECT_EQ(msg, "/nonexistent/v.avi: no such video file");
+}
+
+TEST(VideoFileSource, PlaysVideoFilesInLockStep) {
+  const auto dir = testing::TempDir();
+  std::vector<std::string> paths;
+  for (int c = 0; c < 2; ++c) {
+    paths.push_back((dir / ("cam" + std::to_string(c) + ".avi")).string());
+    cv::VideoWriter w(paths.back(), cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25, cv::Size(64, 48));
+    ASSERT_TRUE(w.isOpened());
+    for (int i = 0; i < 5; ++i) w.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(40 * i + 20 * c, 0, 0)));
+  }
+  VideoFileSource src({"cam0", "cam1"}, paths);
+  EXPECT_EQ(src.FrameCount(), 5);
+  EXPECT_DOUBLE_EQ(src.Fps(), 25);
+  int n = 0;
+  while (auto s = src.Next()) {
+    ASSERT_EQ(s->frames.size(), 2u);
+    ASSERT_TRUE(s->frames[0].ok() && s->frames[1].ok());
+    // MJPEG is lossy: the blue level of each frame survives within a few DN
+    EXPECT_NEAR(s->frames[0].image.at<cv::Vec3b>(20, 30)[0], 40 * n, 6);
+    EXPECT_NEAR(s->frames[1].image.at<cv::Vec3b>(20, 30)[0], 40 * n + 20, 6);
+    ++n;
+  }
+  EXPECT_EQ(n, 5);
 }
 
 }  // namespace

@@ -1,0 +1,594 @@
+#include "engine/calib/tsai.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <stdexcept>
+
+#include <Eigen/Dense>
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+#include <unsupported/Eigen/NonLinearOptimization>
+#include <unsupported/Eigen/NumericalDiff>
+
+namespace mt::calib {
+
+void TsaiOptions::Check() const {
+  if (max_iterations < 1) throw std::invalid_argument("tsai: max_iterations must be positive");
+  if (suspect_px <= 0) throw std::invalid_argument("tsai: suspect_px must be positive");
+}
+
+double PlaneRms(const std::vector<cv::Point3d>& pts) {
+  if (pts.size() < 4) return 0;
+  Eigen::MatrixXd A(pts.size(), 3);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : pts) mean += Eigen::Vector3d(p.x, p.y, p.z);
+  mean /= static_cast<double>(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) A.row(i) = Eigen::Vector3d(pts[i].x, pts[i].y, pts[i].z) - mean;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
+  return svd.singularValues()(2) / std::sqrt(static_cast<double>(pts.size()));
+}
+
+namespace {
+
+// ------------------------------------------------------------------ residuals
+
+template <class T>
+void RotateWillson(const T* a, const double* p, T* out) {
+  using std::cos;
+  using std::sin;
+  const T sa = sin(a[0]), ca = cos(a[0]), sb = sin(a[1]), cb = cos(a[1]), sg = sin(a[2]), cg = cos(a[2]);
+  out[0] = cb * cg * p[0] + (cg * sa * sb - ca * sg) * p[1] + (sa * sg + ca * cg * sb) * p[2];
+  out[1] = cb * sg * p[0] + (sa * sb * sg + ca * cg) * p[1] + (ca * sb * sg - cg * sa) * p[2];
+  out[2] = -sb * p[0] + cb * sa * p[1] + ca * cb * p[2];
+}
+
+// Willson's objective: undistorted sensor-plane error.
+struct SensorResidual {
+  double w[3], Xf, Yf, dpx, dpy;
+  template <class T>
+  bool operator()(const T* ang, const T* txy, const T* tz, const T* kappa, const T* f, const T* sx, const T* c,
+                  T* r) const {
+    T pc[3];
+    RotateWillson(ang, w, pc);
+    pc[0] += txy[0];
+    pc[1] += txy[1];
+    pc[2] += tz[0];
+    const T xu1 = f[0] * pc[0] / pc[2], yu1 = f[0] * pc[1] / pc[2];
+    const T xd = dpx * (Xf - c[0]) / sx[0], yd = dpy * (Yf - c[1]);
+    const T k = 1.0 + kappa[0] * (xd * xd + yd * yd);
+    r[0] = xu1 - xd * k;
+    r[1] = yu1 - yd * k;
+    return true;
+  }
+};
+
+// Pixel error through the forward model: the distorted radius solved from
+// ru = rd (1 + kappa1 rd^2) by Newton's method on s = rd / ru.
+struct PixelResidual {
+  double w[3], Xf, Yf, dpx, dpy, inv_sigma;
+  template <class T>
+  bool operator()(const T* ang, const T* txy, const T* tz, const T* kappa, const T* f, const T* sx, const T* c,
+                  T* r) const {
+    T pc[3];
+    RotateWillson(ang, w, pc);
+    pc[0] += txy[0];
+    pc[1] += txy[1];
+    pc[2] += tz[0];
+    const T xu = f[0] * pc[0] / pc[2], yu = f[0] * pc[1] / pc[2];
+    const T ru2 = xu * xu + yu * yu;
+    T s(1.0);
+    for (int i = 0; i < 12; ++i) {
+      const T g = s + kappa[0] * ru2 * s * s * s - 1.0;
+      const T dg = 1.0 + 3.0 * kappa[0] * ru2 * s * s;
+      s = s - g / dg;
+    }
+    r[0] = (sx[0] * xu * s / dpx + c[0] - Xf) * inv_sigma;
+    r[1] = (yu * s / dpy + c[1] - Yf) * inv_sigma;
+    return true;
+  }
+};
+
+// Parameter blocks of the optimisation.
+struct Blocks {
+  double ang[3], txy[2], tz[1], kappa[1], f[1], sx[1], c[2];
+  explicit Blocks(const TsaiCamera& cam)
+      : ang{cam.rx_rad, cam.ry_rad, cam.rz_rad},
+        txy{cam.tx_mm, cam.ty_mm},
+        tz{cam.tz_mm},
+        kappa{cam.kappa1},
+        f{cam.f},
+        sx{cam.sx},
+        c{cam.cx_px, cam.cy_px} {}
+  void Store(TsaiCamera* cam) const {
+    cam->rx_rad = ang[0];
+    cam->ry_rad = ang[1];
+    cam->rz_rad = ang[2];
+    cam->tx_mm = txy[0];
+    cam->ty_mm = txy[1];
+    cam->tz_mm = tz[0];
+    cam->kappa1 = kappa[0];
+    cam->f = f[0];
+    cam->sx = sx[0];
+    cam->cx_px = c[0];
+    cam->cy_px = c[1];
+  }
+};
+
+enum Free : unsigned { kAng = 1, kTxy = 2, kTz = 4, kKappa = 8, kF = 16, kSx = 32, kC = 64 };
+
+struct Stage {
+  unsigned free;
+  bool pixel_objective;
+  double robust_scale;  // 0: none
+};
+
+// The least-squares problem over *b (which it refers to) with the stage's
+// free blocks; the others are held constant.
+std::unique_ptr<ceres::Problem> BuildProblem(const std::vector<TsaiPoint>& pts, const std::vector<cv::Point3d>& world,
+                                             const TsaiCamera& constants, Blocks* bp, const Stage& st) {
+  Blocks& b = *bp;
+  auto problem = std::make_unique<ceres::Problem>();
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const double w[3] = {world[i].x, world[i].y, world[i].z};
+    ceres::CostFunction* cost;
+    ceres::LossFunction* loss = nullptr;
+    if (st.pixel_objective) {
+      cost = new ceres::AutoDiffCostFunction<PixelResidual, 2, 3, 2, 1, 1, 1, 1, 2>(new PixelResidual{
+          {w[0], w[1], w[2]}, pts[i].pixel.x, pts[i].pixel.y, constants.dpx(), constants.dpy(), 1.0 / pts[i].sigma_px});
+      if (st.robust_scale > 0) loss = new ceres::HuberLoss(st.robust_scale);
+    } else {
+      cost = new ceres::AutoDiffCostFunction<SensorResidual, 2, 3, 2, 1, 1, 1, 1, 2>(
+          new SensorResidual{{w[0], w[1], w[2]}, pts[i].pixel.x, pts[i].pixel.y, constants.dpx(), constants.dpy()});
+    }
+    problem->AddResidualBlock(cost, loss, b.ang, b.txy, b.tz, b.kappa, b.f, b.sx, b.c);
+  }
+  const std::pair<unsigned, double*> blocks[] = {{kAng, b.ang}, {kTxy, b.txy}, {kTz, b.tz}, {kKappa, b.kappa},
+                                                 {kF, b.f},     {kSx, b.sx},   {kC, b.c}};
+  for (const auto& [bit, block] : blocks)
+    if (!(st.free & bit)) problem->SetParameterBlockConstant(block);
+  return problem;
+}
+
+// Optimises the free blocks of *b in place.
+int RunStage(const std::vector<TsaiPoint>& pts, const std::vector<cv::Point3d>& world, const TsaiCamera& constants,
+             Blocks* b, const Stage& st, int max_iterations, bool* converged) {
+  std::unique_ptr<ceres::Problem> problem = BuildProblem(pts, world, constants, b, st);
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = max_iterations;
+  // run to the minimum: stop only when nothing moves any more
+  so.function_tolerance = 1e-16;
+  so.parameter_tolerance = 1e-16;
+  so.gradient_tolerance = 1e-20;
+  so.num_threads = 1;
+  ceres::Solver::Summary sum;
+  ceres::Solve(so, problem.get(), &sum);
+  *converged = sum.termination_type == ceres::CONVERGENCE;
+  return static_cast<int>(sum.iterations.size());
+}
+
+// ------------------------------------------------------------------ closed form
+
+std::vector<cv::Point2d> DistortedSensor(const std::vector<TsaiPoint>& pts, const TsaiCamera& c) {
+  std::vector<cv::Point2d> d;
+  for (const auto& p : pts) d.emplace_back(c.dpx() * (p.pixel.x - c.cx_px) / c.sx, c.dpy() * (p.pixel.y - c.cy_px));
+  return d;
+}
+
+// f and Tz from the y equations (Tsai eq. 15), given R, Tx, Ty.
+bool ApproximateFTz(const std::vector<cv::Point3d>& w, const std::vector<cv::Point2d>& d, TsaiCamera* c) {
+  const cv::Matx33d R = c->R();
+  Eigen::MatrixXd M(w.size(), 2);
+  Eigen::VectorXd b(w.size());
+  for (size_t i = 0; i < w.size(); ++i) {
+    const double yi = R(1, 0) * w[i].x + R(1, 1) * w[i].y + R(1, 2) * w[i].z + c->ty_mm;
+    const double wi = R(2, 0) * w[i].x + R(2, 1) * w[i].y + R(2, 2) * w[i].z;
+    M(i, 0) = yi;
+    M(i, 1) = -d[i].y;
+    b(i) = wi * d[i].y;
+  }
+  const Eigen::Vector2d x = M.colPivHouseholderQr().solve(b);
+  if (!x.allFinite()) return false;
+  c->f = x(0);
+  c->tz_mm = x(1);
+  return true;
+}
+
+// The sign of Ty: the far point's camera x, y must have the signs of its
+// distorted sensor coordinates (Tsai, Section III-A, step ii).
+double TySign(const std::vector<cv::Point3d>& w, const std::vector<cv::Point2d>& d, const Eigen::VectorXd& U, double ty,
+              bool coplanar) {
+  size_t far = 0;
+  for (size_t i = 1; i < d.size(); ++i)
+    if (d[i].dot(d[i]) > d[far].dot(d[far])) far = i;
+  double x, y;
+  if (coplanar) {
+    x = U(0) * ty * w[far].x + U(1) * ty * w[far].y + U(2) * ty;
+    y = U(3) * ty * w[far].x + U(4) * ty * w[far].y + ty;
+  } else {
+    x = (U(0) * w[far].x + U(1) * w[far].y + U(2) * w[far].z + U(3)) * ty;
+    y = (U(4) * w[far].x + U(5) * w[far].y + U(6) * w[far].z) * ty + ty;
+  }
+  return (std::signbit(x) != std::signbit(d[far].x) || std::signbit(y) != std::signbit(d[far].y)) ? -1.0 : 1.0;
+}
+
+// Flip to the other solution of the orthonormal matrix (r3, r6, r7, r8
+// change sign) when f came out negative; then re-solve f and Tz.
+bool FixHandedness(const std::vector<cv::Point3d>& w, const std::vector<cv::Point2d>& d, TsaiCamera* c) {
+  if (!ApproximateFTz(w, d, c)) return false;
+  if (c->f >= 0) return true;
+  cv::Matx33d R = c->R();
+  R(0, 2) = -R(0, 2);
+  R(1, 2) = -R(1, 2);
+  R(2, 0) = -R(2, 0);
+  R(2, 1) = -R(2, 1);
+  c->SetR(R);
+  return ApproximateFTz(w, d, c) && c->f > 0;
+}
+
+// R from its first two rows, made orthonormal through Willson's angles.
+void SetRFromRows(const cv::Vec3d& row1, const cv::Vec3d& row2, TsaiCamera* c) {
+  const cv::Vec3d row3 = row1.cross(row2);
+  cv::Matx33d R(row1[0], row1[1], row1[2], row2[0], row2[1], row2[2], row3[0], row3[1], row3[2]);
+  c->SetR(R);
+}
+
+bool NonCoplanarInit(const std::vector<TsaiPoint>& pts, const std::vector<cv::Point3d>& w, TsaiCamera* c,
+                     std::string* why, bool willson_tx) {
+  c->sx = 1.0;
+  std::vector<cv::Point2d> d = DistortedSensor(pts, *c);
+  Eigen::MatrixXd M(pts.size(), 7);
+  Eigen::VectorXd b(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) {
+    M.row(i) << d[i].y * w[i].x, d[i].y * w[i].y, d[i].y * w[i].z, d[i].y, -d[i].x * w[i].x, -d[i].x * w[i].y,
+        -d[i].x * w[i].z;
+    b(i) = d[i].x;
+  }
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(M);
+  qr.setThreshold(1e-10);
+  if (qr.rank() < 7) {
+    *why = "the 3D points are (nearly) coplanar or degenerate: the non-coplanar method needs points off one plane";
+    return false;
+  }
+  const Eigen::VectorXd U = qr.solve(b);
+  const double ty_abs = 1.0 / std::sqrt(U(4) * U(4) + U(5) * U(5) + U(6) * U(6));
+  const double ty = ty_abs * TySign(w, d, U, ty_abs, false);
+  c->sx = std::sqrt(U(0) * U(0) + U(1) * U(1) + U(2) * U(2)) * ty_abs;
+  c->ty_mm = ty;
+  // U(3) = sx Tx / Ty. Willson's code drops the 1/sx (cc.Tx = U[3] Ty); his
+  // path is followed where his numbers are to be reproduced.
+  c->tx_mm = willson_tx ? U(3) * ty : U(3) * ty / c->sx;
+  SetRFromRows(cv::Vec3d(U(0), U(1), U(2)) * (ty / c->sx), cv::Vec3d(U(4), U(5), U(6)) * ty, c);
+  d = DistortedSensor(pts, *c);
+  if (!FixHandedness(w, d, c)) {
+    *why = "no camera in front of the points fits them (handedness problem: check the points' order and units)";
+    return false;
+  }
+  return true;
+}
+
+bool CoplanarInit(const std::vector<TsaiPoint>& pts, const std::vector<cv::Point3d>& w, TsaiCamera* c,
+                  std::string* why) {
+  const std::vector<cv::Point2d> d = DistortedSensor(pts, *c);
+  Eigen::MatrixXd M(pts.size(), 5);
+  Eigen::VectorXd b(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) {
+    M.row(i) << d[i].y * w[i].x, d[i].y * w[i].y, d[i].y, -d[i].x * w[i].x, -d[i].x * w[i].y;
+    b(i) = d[i].x;
+  }
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(M);
+  qr.setThreshold(1e-10);
+  if (qr.rank() < 5) {
+    *why = "the planar points are degenerate (collinear, or the camera looks along the plane)";
+    return false;
+  }
+  const Eigen::VectorXd U = qr.solve(b);
+  // Tsai eq. (12): Ty^2 from the 2x2 submatrix C of the rotation.
+  const double r1 = U(0), r2 = U(1), r4 = U(3), r5 = U(4);
+  const double sr = r1 * r1 + r2 * r2 + r4 * r4 + r5 * r5;
+  const double det = r1 * r5 - r4 * r2;
+  double ty2;
+  if (std::abs(det) > 1e-12 * sr) {
+    ty2 = (sr - std::sqrt(std::max(0.0, sr * sr - 4 * det * det))) / (2 * det * det);
+  } else {
+    // a vanishing row or column of C
+    const double row1 = r1 * r1 + r2 * r2, row2 = r4 * r4 + r5 * r5;
+    const double col1 = r1 * r1 + r4 * r4, col2 = r2 * r2 + r5 * r5;
+    ty2 = 1.0 / std::max({row1, row2, col1, col2});
+  }
+  const double ty_abs = std::sqrt(ty2);
+  const double ty = ty_abs * TySign(w, d, U, ty_abs, true);
+  c->ty_mm = ty;
+  c->tx_mm = U(2) * ty;
+  const double a1 = r1 * ty, a2 = r2 * ty, a4 = r4 * ty, a5 = r5 * ty;
+  const double a3 = std::sqrt(std::max(0.0, 1 - a1 * a1 - a2 * a2));
+  const double a6 = (a1 * a4 + a2 * a5 >= 0 ? -1.0 : 1.0) * std::sqrt(std::max(0.0, 1 - a4 * a4 - a5 * a5));
+  SetRFromRows(cv::Vec3d(a1, a2, a3), cv::Vec3d(a4, a5, a6), c);
+  if (!FixHandedness(w, d, c)) {
+    *why = "no camera in front of the plane fits the points (handedness problem: check the points' order and units)";
+    return false;
+  }
+  return true;
+}
+
+// ------------------------------------------------------------------ Willson's MINPACK path
+
+// One lmdif residual per point, hypot of the sensor-plane error, as Willson.
+struct WillsonFunctor {
+  using Scalar = double;
+  enum { InputsAtCompileTime = Eigen::Dynamic, ValuesAtCompileTime = Eigen::Dynamic };
+  using InputType = Eigen::VectorXd;
+  using ValueType = Eigen::VectorXd;
+  using JacobianType = Eigen::MatrixXd;
+  const std::vector<TsaiPoint>* pts;
+  const std::vector<cv::Point3d>* w;
+  TsaiCamera base;   // values of the parameters not being optimised
+  unsigned free;     // which of angles, T, kappa, f, sx, C are in x, in that order
+  int n;
+  int inputs() const { return n; }
+  int values() const { return static_cast<int>(pts->size()); }
+  TsaiCamera Unpack(const Eigen::VectorXd& x) const {
+    TsaiCamera c = base;
+    int k = 0;
+    if (free & kAng) {
+      c.rx_rad = x(k++);
+      c.ry_rad = x(k++);
+      c.rz_rad = x(k++);
+    }
+    if (free & kTxy) {
+      c.tx_mm = x(k++);
+      c.ty_mm = x(k++);
+    }
+    if (free & kTz) c.tz_mm = x(k++);
+    if (free & kKappa) c.kappa1 = x(k++);
+    if (free & kF) c.f = x(k++);
+    if (free & kSx) c.sx = x(k++);
+    if (free & kC) {
+      c.cx_px = x(k++);
+      c.cy_px = x(k++);
+    }
+    return c;
+  }
+  Eigen::VectorXd Pack(const TsaiCamera& c) const {
+    std::vector<double> v;
+    if (free & kAng) v.insert(v.end(), {c.rx_rad, c.ry_rad, c.rz_rad});
+    if (free & kTxy) v.insert(v.end(), {c.tx_mm, c.ty_mm});
+    if (free & kTz) v.push_back(c.tz_mm);
+    if (free & kKappa) v.push_back(c.kappa1);
+    if (free & kF) v.push_back(c.f);
+    if (free & kSx) v.push_back(c.sx);
+    if (free & kC) v.insert(v.end(), {c.cx_px, c.cy_px});
+    return Eigen::Map<Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+  }
+  int operator()(const Eigen::VectorXd& x, Eigen::VectorXd& fvec) const {
+    const TsaiCamera c = Unpack(x);
+    const cv::Matx33d R = c.R();
+    for (size_t i = 0; i < pts->size(); ++i) {
+      const cv::Point3d& p = (*w)[i];
+      const cv::Vec3d pc = R * cv::Vec3d(p.x, p.y, p.z) + c.T();
+      const cv::Point2d u = c.Undistort((*pts)[i].pixel);
+      fvec(static_cast<Eigen::Index>(i)) = std::hypot(c.f * pc[0] / pc[2] - u.x, c.f * pc[1] / pc[2] - u.y);
+    }
+    return 0;
+  }
+};
+
+int Lmdif(const std::vector<TsaiPoint>& pts, const std::vector<cv::Point3d>& w, TsaiCamera* cam, unsigned free,
+          bool* converged) {
+  WillsonFunctor fn{&pts, &w, *cam, free, 0};
+  Eigen::VectorXd x = fn.Pack(*cam);
+  fn.n = static_cast<int>(x.size());
+  // Willson's cal_main.h: ftol 1e-5, xtol 1e-7, gtol 0, maxfev 1000 n,
+  // epsfcn 1e-16 (forward differences of sqrt(machine epsilon)), mode 1, factor 100.
+  Eigen::NumericalDiff<WillsonFunctor> diff(fn, 1e-16);
+  Eigen::LevenbergMarquardt<Eigen::NumericalDiff<WillsonFunctor>> lm(diff);
+  lm.parameters.ftol = 1e-5;
+  lm.parameters.xtol = 1e-7;
+  lm.parameters.gtol = 0;
+  lm.parameters.maxfev = 1000 * fn.n;
+  lm.parameters.factor = 100;
+  const Eigen::LevenbergMarquardtSpace::Status st = lm.minimize(x);
+  *converged = st == Eigen::LevenbergMarquardtSpace::RelativeReductionTooSmall ||
+               st == Eigen::LevenbergMarquardtSpace::RelativeErrorTooSmall ||
+               st == Eigen::LevenbergMarquardtSpace::RelativeErrorAndReductionTooSmall;
+  *cam = fn.Unpack(x);
+  return static_cast<int>(lm.iter);
+}
+
+// ncc_compute_exact_f_and_Tz, ncc_nic_optimization, ncc_full_optimization.
+int WillsonMinpackStages(const std::vector<TsaiPoint>& pts, const std::vector<cv::Point3d>& w, TsaiCamera* cam,
+                         bool* converged) {
+  cam->kappa1 = 0;
+  int it = Lmdif(pts, w, cam, kF | kTz | kKappa, converged);
+  it += Lmdif(pts, w, cam, kAng | kTxy | kTz | kKappa | kF | kSx, converged);
+  it += Lmdif(pts, w, cam, kAng | kTxy | kTz | kKappa | kF | kSx | kC, converged);
+  return it;
+}
+
+// ------------------------------------------------------------------ driver
+
+// Fills the result: the camera in the caller's frame, residuals by forward
+// projection, suspects, and parameter standard deviations from the
+// objective's Jacobian at the solution, scaled by the residual variance seen.
+void Finish(const std::vector<TsaiPoint>& pts, const std::vector<cv::Point3d>& w, TsaiCamera cam,
+            const cv::Matx33d& plane_R, const cv::Vec3d& plane_o, bool coplanar, const TsaiOptions& o, const Stage& st,
+            TsaiResult* res) {
+  Blocks b(cam);
+  std::unique_ptr<ceres::Problem> problem = BuildProblem(pts, w, cam, &b, st);
+  if (coplanar) {  // back from the plane's frame
+    const cv::Matx33d R = cam.R() * plane_R;
+    const cv::Vec3d T = cam.T() - R * plane_o;
+    cam.SetR(R);
+    cam.tx_mm = T[0];
+    cam.ty_mm = T[1];
+    cam.tz_mm = T[2];
+  }
+  res->camera = cam;
+  double sum2 = 0, sum2_sensor = 0;
+  std::vector<double> norms;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    cv::Point2d px;
+    if (!cam.Project(pts[i].world, &px)) px = cv::Point2d(NAN, NAN);
+    res->residuals_px.push_back(px - pts[i].pixel);
+    const double n = cv::norm(res->residuals_px.back());
+    norms.push_back(std::isfinite(n) ? n : 1e9);
+    sum2 += n * n;
+    res->max_px = std::max(res->max_px, n);
+    const cv::Vec3d pc = cam.R() * cv::Vec3d(pts[i].world.x, pts[i].world.y, pts[i].world.z) + cam.T();
+    const cv::Point2d e = cv::Point2d(cam.f * pc[0] / pc[2], cam.f * pc[1] / pc[2]) - cam.Undistort(pts[i].pixel);
+    sum2_sensor += e.dot(e);
+  }
+  res->rms_px = std::sqrt(sum2 / pts.size());
+  res->rms_sensor = std::sqrt(sum2_sensor / pts.size());
+  std::vector<double> sorted = norms;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double sigma_hat = sorted[sorted.size() / 2] / 1.1774;  // median of a 2D Gaussian's norm = 1.1774 sigma
+  for (size_t i = 0; i < norms.size(); ++i)
+    if (norms[i] > std::max(o.suspect_px, 5 * sigma_hat)) res->suspects.push_back(static_cast<int>(i));
+
+  struct Named {
+    const char* name;
+    double* block;
+    int index;
+    unsigned bit;
+  };
+  const Named named[] = {{"rx_rad", b.ang, 0, kAng},     {"ry_rad", b.ang, 1, kAng}, {"rz_rad", b.ang, 2, kAng},
+                         {"tx_mm", b.txy, 0, kTxy},      {"ty_mm", b.txy, 1, kTxy},  {"tz_mm", b.tz, 0, kTz},
+                         {"kappa1", b.kappa, 0, kKappa}, {"f", b.f, 0, kF},          {"sx", b.sx, 0, kSx},
+                         {"cx_px", b.c, 0, kC},          {"cy_px", b.c, 1, kC}};
+  std::vector<const double*> blocks;
+  for (double* blk : {b.ang, b.txy, b.tz, b.kappa, b.f, b.sx, b.c})
+    if (!problem->IsParameterBlockConstant(blk)) blocks.push_back(blk);
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  ceres::Covariance cov(co);
+  const bool have_cov = cov.Compute(blocks, problem.get());
+  double cost = 0;
+  problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
+  std::vector<const Named*> free_params;
+  for (const auto& nm : named)
+    if (st.free & nm.bit) free_params.push_back(&nm);
+  const int n_free = static_cast<int>(free_params.size());
+  const double dof = std::max(1.0, 2.0 * pts.size() - n_free);
+  res->covariance = Eigen::MatrixXd::Zero(n_free, n_free);
+  if (have_cov) {
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> full(n_free, n_free);
+    cov.GetCovarianceMatrix(blocks, full.data());
+    res->covariance = full * (2 * cost / dof);
+  }
+  // values in the caller's frame (for a plane moved to z = 0, the extrinsic
+  // standard deviations are those of its frame: same sizes, other axes)
+  const std::map<std::string, double> value = {
+      {"rx_rad", cam.rx_rad}, {"ry_rad", cam.ry_rad}, {"rz_rad", cam.rz_rad}, {"tx_mm", cam.tx_mm},
+      {"ty_mm", cam.ty_mm},   {"tz_mm", cam.tz_mm},   {"kappa1", cam.kappa1}, {"f", cam.f},
+      {"sx", cam.sx},         {"cx_px", cam.cx_px},   {"cy_px", cam.cy_px}};
+  for (int k = 0; k < n_free; ++k) {
+    res->param_names.push_back(free_params[k]->name);
+    res->params.push_back(value.at(free_params[k]->name));
+    res->stddev.push_back(have_cov ? std::sqrt(std::max(0.0, res->covariance(k, k))) : NAN);
+  }
+  res->ok = true;
+}
+
+TsaiResult Solve(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants, const TsaiOptions& o, bool coplanar) {
+  o.Check();
+  TsaiResult res;
+  res.coplanar = coplanar;
+  const size_t min_points = coplanar ? 5 : 11;
+  if (pts.size() < min_points) {
+    res.reason = std::string(coplanar ? "the coplanar" : "the non-coplanar") + " method needs at least " +
+                 std::to_string(min_points) + " points, got " + std::to_string(pts.size());
+    return res;
+  }
+  std::vector<cv::Point3d> world;
+  for (const auto& p : pts) {
+    if (!std::isfinite(p.world.x) || !std::isfinite(p.world.y) || !std::isfinite(p.world.z) ||
+        !std::isfinite(p.pixel.x) || !std::isfinite(p.pixel.y) || !(p.sigma_px > 0)) {
+      res.reason = "non-finite point" + (p.label.empty() ? std::string() : " (" + p.label + ")");
+      return res;
+    }
+    world.push_back(p.world);
+  }
+  double extent = 0;
+  for (const auto& p : world) extent = std::max(extent, cv::norm(p - world[0]));
+  const double plane_rms = PlaneRms(world);
+  if (!coplanar && plane_rms < 1e-6 * std::max(1.0, extent)) {
+    res.reason = "the points are coplanar: the non-coplanar method needs points off one plane (use the coplanar method)";
+    return res;
+  }
+  if (coplanar && plane_rms > 1e-6 * std::max(1.0, extent)) {
+    res.reason = "the points are not on one plane (plane RMS " + std::to_string(plane_rms) + " mm)";
+    return res;
+  }
+  // The coplanar method works in a frame where the plane is z = 0.
+  cv::Matx33d plane_R = cv::Matx33d::eye();
+  cv::Vec3d plane_o(0, 0, 0);
+  std::vector<cv::Point3d> w = world;
+  if (coplanar) {
+    Eigen::MatrixXd A(world.size(), 3);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : world) mean += Eigen::Vector3d(p.x, p.y, p.z);
+    mean /= static_cast<double>(world.size());
+    for (size_t i = 0; i < world.size(); ++i) A.row(i) = Eigen::Vector3d(world[i].x, world[i].y, world[i].z) - mean;
+    const bool already_z0 = std::all_of(world.begin(), world.end(), [](const cv::Point3d& p) { return p.z == 0; });
+    if (!already_z0) {
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinV);
+      Eigen::Matrix3d V = svd.matrixV();
+      if (V.determinant() < 0) V.col(2) = -V.col(2);
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) plane_R(r, k) = V(k, r);  // rows: plane axes
+      plane_o = cv::Vec3d(mean(0), mean(1), mean(2));
+      for (size_t i = 0; i < w.size(); ++i) {
+        const cv::Vec3d q = plane_R * (cv::Vec3d(world[i].x, world[i].y, world[i].z) - plane_o);
+        w[i] = cv::Point3d(q[0], q[1], 0.0);
+      }
+    }
+  }
+  TsaiCamera cam = constants;
+  cam.sx = coplanar ? constants.sx : 1.0;
+  cam.kappa1 = 0;
+  const bool willson = !coplanar && o.solver == TsaiSolver::kWillsonMinpack;
+  if (!(coplanar ? CoplanarInit(pts, w, &cam, &res.reason) : NonCoplanarInit(pts, w, &cam, &res.reason, willson))) return res;
+
+  const unsigned sx_bit = (!coplanar && o.estimate_sx) ? static_cast<unsigned>(kSx) : 0u;
+  const unsigned c_bit = o.estimate_center ? static_cast<unsigned>(kC) : 0u;
+  const unsigned all = kAng | kTxy | kTz | kKappa | kF | sx_bit | c_bit;
+  const bool pixel = o.objective == TsaiObjective::kImagePixels && !willson;
+  if (willson) {
+    res.iterations = WillsonMinpackStages(pts, w, &cam, &res.converged);
+  } else {
+    // Willson's stages: f, Tz, kappa1; everything but the centre; everything.
+    Blocks b(cam);
+    bool conv = false;
+    res.iterations += RunStage(pts, w, cam, &b, {kF | kTz | kKappa, false, 0}, o.max_iterations, &conv);
+    res.iterations += RunStage(pts, w, cam, &b, {kAng | kTxy | kTz | kKappa | kF | sx_bit, false, 0}, o.max_iterations, &conv);
+    res.iterations += RunStage(pts, w, cam, &b, {all, pixel, pixel ? o.robust_scale : 0}, o.max_iterations, &conv);
+    res.converged = conv;
+    b.Store(&cam);
+  }
+  Finish(pts, w, cam, plane_R, plane_o, coplanar, o, {all, pixel, pixel ? o.robust_scale : 0}, &res);
+  return res;
+}
+
+}  // namespace
+
+TsaiResult CalibrateTsaiNonCoplanar(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants, const TsaiOptions& o) {
+  return Solve(pts, constants, o, false);
+}
+
+TsaiResult CalibrateTsaiCoplanar(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants, const TsaiOptions& o) {
+  return Solve(pts, constants, o, true);
+}
+
+TsaiResult CalibrateTsai(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants, const TsaiOptions& o) {
+  std::vector<cv::Point3d> w;
+  double extent = 0;
+  for (const auto& p : pts) w.push_back(p.world);
+  for (const auto& p : w) extent = std::max(extent, cv::norm(p - w[0]));
+  return Solve(pts, constants, o, PlaneRms(w) < 1e-6 * std::max(1.0, extent));
+}
+
+}  // namespace mt::calib
