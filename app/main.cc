@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "app/cli_calibrate.h"
 #include "app/cli_simulate.h"
 #ifdef MT_WITH_GUI
 #include "app/cli_gui.h"
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "mirrortrack 0.1.0");
   app.require_subcommand(0, 1);
   int exit_code = 0;
+  mt::cli::AddCalibrateCommand(app, exit_code);
   mt::cli::AddSimulateCommand(app, exit_code);
 #ifdef MT_WITH_GUI
   mt::cli::AddGuiCommands(app, exit_code);

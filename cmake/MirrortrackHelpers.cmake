@@ -2,7 +2,10 @@
 
 # Warnings and sanitizers every project target gets.
 function(mt_target_defaults target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+  # -Wno-restrict: GCC 12 warns falsely on "literal" + std::string inside
+  # libstdc++'s inlined memcpy (GCC bug 105329); the warning has no true
+  # positives in this code base.
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers -Wno-restrict)
   if(MIRRORTRACK_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

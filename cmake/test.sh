@@ -16,12 +16,10 @@ fi
 if [ "${CI:-}" = "true" ]; then flags+=(-DMIRRORTRACK_WERROR=ON); fi
 
 if [ "$build" = build-asan ]; then
-  # full stacks, so the suppressions can see which library a leak is in
-  export ASAN_OPTIONS=fast_unwind_on_malloc=0
+  # third-party leaks are suppressed by library name (cmake/lsan.supp)
   export LSAN_OPTIONS="suppressions=$PWD/cmake/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS=print_stacktrace=1
 fi
 cmake -S . -B "$build" -G Ninja "${flags[@]}"
 cmake --build "$build" -j2
-export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
-cd "$build" && ctest -j2 --output-on-failure --timeout 600
+cd "$build" && ctest -j2 --output-on-failure --timeout 300

@@ -10,7 +10,7 @@ mt_add_test(sim_test
   SOURCES engine/sim/rig_test.cc engine/sim/ray_scene_test.cc engine/sim/renderer_test.cc
           engine/sim/session_writer_test.cc engine/sim/box_clicks_test.cc engine/sim/depth_hand_test.cc
   DEPS mt_sim)
-mt_add_test(cli_test SOURCES app/cli_test.cc DEPS mt_io)
+mt_add_test(cli_test SOURCES app/cli_test.cc DEPS mt_io mt_sim)
 target_compile_definitions(cli_test PRIVATE MT_EXE="$<TARGET_FILE:mirrortrack>")
 add_dependencies(cli_test mirrortrack)
 
@@ -27,3 +27,4 @@ target_link_libraries(sim_bench PRIVATE mt_sim benchmark::benchmark)
 mt_target_defaults(sim_bench)
 
 mt_add_test(calib_test SOURCES engine/calib/tsai_model_test.cc engine/calib/tsai_test.cc DEPS mt_calib)
+mt_add_test(rig_calib_test SOURCES engine/calib/rig_calibration_test.cc DEPS mt_calib mt_sim mt_stereo)

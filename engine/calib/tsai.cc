@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -16,6 +17,8 @@ namespace mt::calib {
 
 void TsaiOptions::Check() const {
   if (max_iterations < 1) throw std::invalid_argument("tsai: max_iterations must be positive");
+  if (focal_prior_sigma < 0 || center_prior_sigma_px < 0) throw std::invalid_argument("tsai: prior sigmas must be >= 0");
+  if (focal_prior_sigma > 0 && !(focal_prior_px > 0)) throw std::invalid_argument("tsai: focal prior needs a mean");
   if (suspect_px <= 0) throw std::invalid_argument("tsai: suspect_px must be positive");
 }
 
@@ -122,6 +125,19 @@ struct Stage {
   unsigned free;
   bool pixel_objective;
   double robust_scale;  // 0: none
+  // priors (0 = none): f ~ N(focal_mean, focal_sigma), C ~ N(nominal, center_sigma)
+  double focal_mean = 0, focal_sigma = 0, center_sigma = 0;
+};
+
+// A Gaussian prior on one or two parameters.
+struct PriorResidual {
+  double mean[2], inv_sigma;
+  int n;
+  template <class T>
+  bool operator()(const T* p, T* r) const {
+    for (int k = 0; k < 2; ++k) r[k] = k < n ? (p[k] - mean[k]) * inv_sigma : T(0.0);
+    return true;
+  }
 };
 
 // The least-squares problem over *b (which it refers to) with the stage's
@@ -144,6 +160,14 @@ std::unique_ptr<ceres::Problem> BuildProblem(const std::vector<TsaiPoint>& pts, 
     }
     problem->AddResidualBlock(cost, loss, b.ang, b.txy, b.tz, b.kappa, b.f, b.sx, b.c);
   }
+  if ((st.free & kF) && st.focal_sigma > 0)
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<PriorResidual, 2, 1>(
+                                  new PriorResidual{{st.focal_mean, 0}, 1.0 / st.focal_sigma, 1}),
+                              nullptr, b.f);
+  if ((st.free & kC) && st.center_sigma > 0)
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<PriorResidual, 2, 2>(new PriorResidual{
+                                  {constants.cx_px, constants.cy_px}, 1.0 / st.center_sigma, 2}),
+                              nullptr, b.c);
   const std::pair<unsigned, double*> blocks[] = {{kAng, b.ang}, {kTxy, b.txy}, {kTz, b.tz}, {kKappa, b.kappa},
                                                  {kF, b.f},     {kSx, b.sx},   {kC, b.c}};
   for (const auto& [bit, block] : blocks)
@@ -458,27 +482,45 @@ void Finish(const std::vector<TsaiPoint>& pts, const std::vector<cv::Point3d>& w
                          {"tx_mm", b.txy, 0, kTxy},      {"ty_mm", b.txy, 1, kTxy},  {"tz_mm", b.tz, 0, kTz},
                          {"kappa1", b.kappa, 0, kKappa}, {"f", b.f, 0, kF},          {"sx", b.sx, 0, kSx},
                          {"cx_px", b.c, 0, kC},          {"cy_px", b.c, 1, kC}};
-  std::vector<const double*> blocks;
+  std::vector<double*> blocks;
   for (double* blk : {b.ang, b.txy, b.tz, b.kappa, b.f, b.sx, b.c})
     if (!problem->IsParameterBlockConstant(blk)) blocks.push_back(blk);
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;
-  ceres::Covariance cov(co);
-  const bool have_cov = cov.Compute(blocks, problem.get());
+  // Covariance (J^T J)^-1 of the free parameters, from the Jacobian at the
+  // solution. Columns are scaled to unit norm first: angles, millimetres,
+  // pixels and kappa1 differ by ten orders of magnitude. A direction the data
+  // cannot see gets an infinite variance, not a zero one.
+  ceres::Problem::EvaluateOptions eo;
+  eo.parameter_blocks = blocks;
   double cost = 0;
-  problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
+  ceres::CRSMatrix crs;
+  problem->Evaluate(eo, &cost, nullptr, nullptr, &crs);
   std::vector<const Named*> free_params;
   for (const auto& nm : named)
     if (st.free & nm.bit) free_params.push_back(&nm);
   const int n_free = static_cast<int>(free_params.size());
-  const double dof = std::max(1.0, 2.0 * pts.size() - n_free);
-  res->covariance = Eigen::MatrixXd::Zero(n_free, n_free);
-  if (have_cov) {
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> full(n_free, n_free);
-    cov.GetCovarianceMatrix(blocks, full.data());
-    res->covariance = full * (2 * cost / dof);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
+  for (int r = 0; r < crs.num_rows; ++r)
+    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) J(r, crs.cols[k]) = crs.values[k];
+  Eigen::VectorXd scale_cols = J.colwise().norm().transpose();
+  for (int k = 0; k < scale_cols.size(); ++k)
+    if (scale_cols(k) == 0) scale_cols(k) = 1;
+  const Eigen::MatrixXd Js = J * scale_cols.cwiseInverse().asDiagonal();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Js, Eigen::ComputeThinV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  Eigen::MatrixXd inv_s = Eigen::MatrixXd::Zero(sv.size(), sv.size());
+  bool singular = false;
+  for (int k = 0; k < sv.size(); ++k) {
+    if (sv(k) > 1e-12 * sv(0)) {
+      inv_s(k, k) = 1.0 / (sv(k) * sv(k));
+    } else {
+      singular = true;
+    }
   }
+  const double dof = std::max(1.0, 2.0 * pts.size() - n_free);
+  const Eigen::MatrixXd cov_s = svd.matrixV() * inv_s * svd.matrixV().transpose();
+  res->covariance = scale_cols.cwiseInverse().asDiagonal() * cov_s * scale_cols.cwiseInverse().asDiagonal();
+  res->covariance *= 2 * cost / dof;
+  const bool have_cov = !singular && crs.num_cols == n_free;
   // values in the caller's frame (for a plane moved to z = 0, the extrinsic
   // standard deviations are those of its frame: same sizes, other axes)
   const std::map<std::string, double> value = {
@@ -488,21 +530,85 @@ void Finish(const std::vector<TsaiPoint>& pts, const std::vector<cv::Point3d>& w
   for (int k = 0; k < n_free; ++k) {
     res->param_names.push_back(free_params[k]->name);
     res->params.push_back(value.at(free_params[k]->name));
-    res->stddev.push_back(have_cov ? std::sqrt(std::max(0.0, res->covariance(k, k))) : NAN);
+    res->stddev.push_back(have_cov ? std::sqrt(std::max(0.0, res->covariance(k, k)))
+                                   : std::numeric_limits<double>::infinity());
   }
   res->ok = true;
 }
 
-TsaiResult Solve(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants, const TsaiOptions& o, bool coplanar) {
+// Points within tol_mm of the plane through the most points (RANSAC over
+// seeded triples; exact for data that is all on one plane).
+std::vector<int> DominantPlane(const std::vector<cv::Point3d>& w, double tol_mm) {
+  std::vector<int> best;
+  const int n = static_cast<int>(w.size());
+  uint64_t state = 0x9E3779B97F4A7C15ULL;
+  auto next = [&] {
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    return static_cast<int>(state % static_cast<uint64_t>(n));
+  };
+  for (int trial = 0; trial < 400; ++trial) {
+    const int a = next(), b = next(), c = next();
+    const cv::Vec3d pa(w[a].x, w[a].y, w[a].z), pb(w[b].x, w[b].y, w[b].z), pc(w[c].x, w[c].y, w[c].z);
+    cv::Vec3d nrm = (pb - pa).cross(pc - pa);
+    const double len = cv::norm(nrm);
+    if (len < 1e-6) continue;
+    nrm /= len;
+    std::vector<int> in;
+    for (int i = 0; i < n; ++i)
+      if (std::abs(nrm.dot(cv::Vec3d(w[i].x, w[i].y, w[i].z) - pa)) <= tol_mm) in.push_back(i);
+    if (in.size() > best.size()) best = std::move(in);
+  }
+  return best;
+}
+
+// Coplanar initialisation from a subset on one plane, returned in the
+// caller's frame.
+bool CoplanarInitOnSubset(const std::vector<TsaiPoint>& pts, const std::vector<int>& subset, TsaiCamera* cam,
+                          std::string* why) {
+  std::vector<TsaiPoint> sub;
+  std::vector<cv::Point3d> world;
+  for (int i : subset) {
+    sub.push_back(pts[i]);
+    world.push_back(pts[i].world);
+  }
+  Eigen::MatrixXd A(world.size(), 3);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : world) mean += Eigen::Vector3d(p.x, p.y, p.z);
+  mean /= static_cast<double>(world.size());
+  for (size_t i = 0; i < world.size(); ++i) A.row(i) = Eigen::Vector3d(world[i].x, world[i].y, world[i].z) - mean;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinV);
+  Eigen::Matrix3d V = svd.matrixV();
+  if (V.determinant() < 0) V.col(2) = -V.col(2);
+  cv::Matx33d plane_R;
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) plane_R(r, k) = V(k, r);
+  const cv::Vec3d plane_o(mean(0), mean(1), mean(2));
+  std::vector<cv::Point3d> local;
+  for (const auto& p : world) {
+    const cv::Vec3d q = plane_R * (cv::Vec3d(p.x, p.y, p.z) - plane_o);
+    local.emplace_back(q[0], q[1], 0.0);
+  }
+  if (!CoplanarInit(sub, local, cam, why)) return false;
+  Blocks b(*cam);
+  bool conv = false;
+  RunStage(sub, local, *cam, &b, {kF | kTz | kKappa, false, 0}, 200, &conv);
+  b.Store(cam);
+  const cv::Matx33d R = cam->R() * plane_R;
+  const cv::Vec3d T = cam->T() - R * plane_o;
+  cam->SetR(R);
+  cam->tx_mm = T[0];
+  cam->ty_mm = T[1];
+  cam->tz_mm = T[2];
+  return true;
+}
+
+enum class Method { kAuto, kNonCoplanar, kCoplanar };
+
+TsaiResult Solve(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants, const TsaiOptions& o, Method method) {
   o.Check();
   TsaiResult res;
-  res.coplanar = coplanar;
-  const size_t min_points = coplanar ? 5 : 11;
-  if (pts.size() < min_points) {
-    res.reason = std::string(coplanar ? "the coplanar" : "the non-coplanar") + " method needs at least " +
-                 std::to_string(min_points) + " points, got " + std::to_string(pts.size());
-    return res;
-  }
   std::vector<cv::Point3d> world;
   for (const auto& p : pts) {
     if (!std::isfinite(p.world.x) || !std::isfinite(p.world.y) || !std::isfinite(p.world.z) ||
@@ -514,81 +620,126 @@ TsaiResult Solve(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants,
   }
   double extent = 0;
   for (const auto& p : world) extent = std::max(extent, cv::norm(p - world[0]));
-  const double plane_rms = PlaneRms(world);
-  if (!coplanar && plane_rms < 1e-6 * std::max(1.0, extent)) {
+  const bool all_coplanar = PlaneRms(world) < 1e-6 * std::max(1.0, extent);
+  const bool coplanar = method == Method::kCoplanar || (method == Method::kAuto && all_coplanar);
+  res.coplanar = coplanar;
+  const size_t min_points = coplanar ? 5 : 11;
+  if (pts.size() < min_points) {
+    res.reason = std::string(coplanar ? "the coplanar" : "the non-coplanar") + " method needs at least " +
+                 std::to_string(min_points) + " points, got " + std::to_string(pts.size());
+    return res;
+  }
+  if (method == Method::kNonCoplanar && all_coplanar) {
     res.reason = "the points are coplanar: the non-coplanar method needs points off one plane (use the coplanar method)";
     return res;
   }
-  if (coplanar && plane_rms > 1e-6 * std::max(1.0, extent)) {
-    res.reason = "the points are not on one plane (plane RMS " + std::to_string(plane_rms) + " mm)";
+  if (method == Method::kCoplanar && !all_coplanar) {
+    res.reason = "the points are not on one plane (plane RMS " + std::to_string(PlaneRms(world)) + " mm)";
     return res;
   }
-  // The coplanar method works in a frame where the plane is z = 0.
-  cv::Matx33d plane_R = cv::Matx33d::eye();
-  cv::Vec3d plane_o(0, 0, 0);
-  std::vector<cv::Point3d> w = world;
-  if (coplanar) {
-    Eigen::MatrixXd A(world.size(), 3);
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& p : world) mean += Eigen::Vector3d(p.x, p.y, p.z);
-    mean /= static_cast<double>(world.size());
-    for (size_t i = 0; i < world.size(); ++i) A.row(i) = Eigen::Vector3d(world[i].x, world[i].y, world[i].z) - mean;
-    const bool already_z0 = std::all_of(world.begin(), world.end(), [](const cv::Point3d& p) { return p.z == 0; });
-    if (!already_z0) {
-      Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinV);
-      Eigen::Matrix3d V = svd.matrixV();
-      if (V.determinant() < 0) V.col(2) = -V.col(2);
-      for (int r = 0; r < 3; ++r)
-        for (int k = 0; k < 3; ++k) plane_R(r, k) = V(k, r);  // rows: plane axes
-      plane_o = cv::Vec3d(mean(0), mean(1), mean(2));
-      for (size_t i = 0; i < w.size(); ++i) {
-        const cv::Vec3d q = plane_R * (cv::Vec3d(world[i].x, world[i].y, world[i].z) - plane_o);
-        w[i] = cv::Point3d(q[0], q[1], 0.0);
-      }
-    }
-  }
-  TsaiCamera cam = constants;
-  cam.sx = coplanar ? constants.sx : 1.0;
-  cam.kappa1 = 0;
-  const bool willson = !coplanar && o.solver == TsaiSolver::kWillsonMinpack;
-  if (!(coplanar ? CoplanarInit(pts, w, &cam, &res.reason) : NonCoplanarInit(pts, w, &cam, &res.reason, willson))) return res;
 
-  const unsigned sx_bit = (!coplanar && o.estimate_sx) ? static_cast<unsigned>(kSx) : 0u;
+  // sx is estimable only from points off one plane, and is 1 for the square
+  // pixels of any camera without a data sheet (dx = dy = 1).
+  const bool sx_free = !all_coplanar && o.estimate_sx && !(constants.dx_mm == 1 && constants.dy_mm == 1 &&
+                                                            constants.ncx == constants.nfx);
+  const unsigned sx_bit = sx_free ? static_cast<unsigned>(kSx) : 0u;
   const unsigned c_bit = o.estimate_center ? static_cast<unsigned>(kC) : 0u;
   const unsigned all = kAng | kTxy | kTz | kKappa | kF | sx_bit | c_bit;
+  const bool willson = !all_coplanar && o.solver == TsaiSolver::kWillsonMinpack;
   const bool pixel = o.objective == TsaiObjective::kImagePixels && !willson;
+  const Stage final_stage{all, pixel, pixel ? o.robust_scale : 0, o.focal_prior_px, o.focal_prior_sigma,
+                          o.center_prior_sigma_px};
+  Stage s1{kF | kTz | kKappa, false, 0, o.focal_prior_px, 0, 0};
+  Stage s2{all & ~static_cast<unsigned>(kC), false, 0, o.focal_prior_px, 0, 0};
+  // the sensor-plane stages take the focal prior in their own units
+  if (o.focal_prior_sigma > 0) s1.focal_sigma = s2.focal_sigma = o.focal_prior_sigma;
+  TsaiCamera start = constants;
+  start.kappa1 = 0;
+  start.sx = 1;
+
   if (willson) {
-    res.iterations = WillsonMinpackStages(pts, w, &cam, &res.converged);
-  } else {
-    // Willson's stages: f, Tz, kappa1; everything but the centre; everything.
+    // Willson's exact path (his closed form, then his lmdif stages)
+    TsaiCamera cam = start;
+    if (!NonCoplanarInit(pts, world, &cam, &res.reason, true)) return res;
+    res.iterations = WillsonMinpackStages(pts, world, &cam, &res.converged);
+    Finish(pts, world, cam, cv::Matx33d::eye(), cv::Vec3d(0, 0, 0), false, o, {all, false, 0}, &res);
+    return res;
+  }
+
+  // Every start that the data allows: the non-coplanar linear solution, and
+  // the coplanar one on the plane holding most points (a box face seen
+  // squarely, with its mirror image, is one plane). Each is refined with all
+  // points; the lowest cost wins.
+  std::vector<TsaiCamera> starts;
+  std::string why_nc, why_cc;
+  if (!all_coplanar) {
+    TsaiCamera c = start;
+    if (NonCoplanarInit(pts, world, &c, &why_nc, false)) starts.push_back(c);
+  }
+  const std::vector<int> plane = all_coplanar ? [&] {
+    std::vector<int> v(pts.size());
+    for (size_t i = 0; i < v.size(); ++i) v[i] = static_cast<int>(i);
+    return v;
+  }()
+                                              : DominantPlane(world, 1e-3 * std::max(1.0, extent));
+  if (plane.size() >= 5) {
+    TsaiCamera c = start;
+    if (CoplanarInitOnSubset(pts, plane, &c, &why_cc)) starts.push_back(c);
+  }
+  if (starts.empty()) {
+    res.reason = !why_nc.empty() ? why_nc : !why_cc.empty() ? why_cc : "no plausible camera fits the points";
+    return res;
+  }
+  double best_cost = std::numeric_limits<double>::infinity();
+  TsaiCamera best;
+  for (const TsaiCamera& s0 : starts) {
+    TsaiCamera cam = s0;
     Blocks b(cam);
     bool conv = false;
-    res.iterations += RunStage(pts, w, cam, &b, {kF | kTz | kKappa, false, 0}, o.max_iterations, &conv);
-    res.iterations += RunStage(pts, w, cam, &b, {kAng | kTxy | kTz | kKappa | kF | sx_bit, false, 0}, o.max_iterations, &conv);
-    res.iterations += RunStage(pts, w, cam, &b, {all, pixel, pixel ? o.robust_scale : 0}, o.max_iterations, &conv);
-    res.converged = conv;
+    int it = RunStage(pts, world, cam, &b, s1, o.max_iterations, &conv);
+    it += RunStage(pts, world, cam, &b, s2, o.max_iterations, &conv);
+    it += RunStage(pts, world, cam, &b, final_stage, o.max_iterations, &conv);
     b.Store(&cam);
+    double cost = 0;
+    Blocks eval(cam);
+    BuildProblem(pts, world, cam, &eval, final_stage)
+        ->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr, nullptr, nullptr);
+    if (std::isfinite(cost) && cam.f > 0 && cost < best_cost) {
+      best_cost = cost;
+      best = cam;
+      res.iterations = it;
+      res.converged = conv;
+    }
   }
-  Finish(pts, w, cam, plane_R, plane_o, coplanar, o, {all, pixel, pixel ? o.robust_scale : 0}, &res);
+  if (!std::isfinite(best_cost)) {
+    res.reason = "no plausible camera fits the points";
+    return res;
+  }
+  Finish(pts, world, best, cv::Matx33d::eye(), cv::Vec3d(0, 0, 0), false, o, final_stage, &res);
+  // a fit whose typical point is pixels off is not a calibration
+  std::vector<double> norms;
+  for (const auto& r : res.residuals_px) norms.push_back(std::isfinite(cv::norm(r)) ? cv::norm(r) : 1e9);
+  std::nth_element(norms.begin(), norms.begin() + norms.size() / 2, norms.end());
+  if (norms[norms.size() / 2] > 5.0) {
+    res.ok = false;
+    res.reason = "the points do not fit one camera (median residual " + std::to_string(norms[norms.size() / 2]) +
+                 " px): check the box file and the order of the clicks";
+  }
   return res;
 }
 
 }  // namespace
 
 TsaiResult CalibrateTsaiNonCoplanar(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants, const TsaiOptions& o) {
-  return Solve(pts, constants, o, false);
+  return Solve(pts, constants, o, Method::kNonCoplanar);
 }
 
 TsaiResult CalibrateTsaiCoplanar(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants, const TsaiOptions& o) {
-  return Solve(pts, constants, o, true);
+  return Solve(pts, constants, o, Method::kCoplanar);
 }
 
 TsaiResult CalibrateTsai(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants, const TsaiOptions& o) {
-  std::vector<cv::Point3d> w;
-  double extent = 0;
-  for (const auto& p : pts) w.push_back(p.world);
-  for (const auto& p : w) extent = std::max(extent, cv::norm(p - w[0]));
-  return Solve(pts, constants, o, PlaneRms(w) < 1e-6 * std::max(1.0, extent));
+  return Solve(pts, constants, o, Method::kAuto);
 }
 
 }  // namespace mt::calib

@@ -45,6 +45,12 @@ struct TsaiOptions {
   double robust_scale = 3.0;     // kImagePixels: Huber loss beyond this many sigmas; <= 0 plain least squares
   double suspect_px = 2.0;       // a point is suspect when its residual exceeds this and 5 robust sigmas
   int max_iterations = 500;
+  // Weak priors for cameras without a data sheet, which matter only where the
+  // clicks cannot tell (a plane seen squarely does not separate f from
+  // distance). 0 switches a prior off.
+  double focal_prior_px = 0;        // prior mean of f (pixels), e.g. a 60 deg webcam: 0.866 x width
+  double focal_prior_sigma = 0;     // its standard deviation (pixels)
+  double center_prior_sigma_px = 0; // principal point's sd about the nominal centre
   void Check() const;            // throws std::invalid_argument
 };
 

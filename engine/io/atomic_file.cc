@@ -22,9 +22,11 @@ void WriteFileAtomic(const std::string& path, std::string_view bytes) {
   static std::atomic<unsigned> counter{0};
   const fs::path target(path);
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  const std::string tmp = (dir / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()) + "_" +
-                                  std::to_string(counter++)))
-                              .string();
+  // ".name.tmpPID_N" beside the target (append: GCC 12 warns falsely on operator+ chains)
+  std::string tmp_name(".");
+  tmp_name.append(target.filename().string()).append(".tmp").append(std::to_string(::getpid()));
+  tmp_name.append("_").append(std::to_string(counter++));
+  const std::string tmp = (dir / tmp_name).string();
   int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw InputError(path, "", std::string("cannot write: ") + std::strerror(errno));
   size_t done = 0;

@@ -1,5 +1,7 @@
 #include "engine/io/box_file.h"
 
+#include <cmath>
+
 #include <Eigen/Dense>
 
 #include "engine/io/atomic_file.h"
@@ -61,7 +63,8 @@ std::string BoxToJson(const CalibrationBox& box) {
 void WriteBoxFile(const std::string& path, const CalibrationBox& box) { WriteFileAtomic(path, BoxToJson(box)); }
 
 CalibrationBox MakeFaceGridBox(const DisplayGeometry& display, cv::Vec3d size, cv::Point2d centre, int cols, int rows,
-                               const std::string& name, std::vector<cv::Vec3d>* normals) {
+                               const std::string& name, std::vector<cv::Vec3d>* normals, double yaw_deg) {
+  const double ca = std::cos(yaw_deg * CV_PI / 180), sa = std::sin(yaw_deg * CV_PI / 180);
   CalibrationBox box;
   box.name = name;
   box.display = display;
@@ -73,22 +76,26 @@ CalibrationBox MakeFaceGridBox(const DisplayGeometry& display, cv::Vec3d size, c
       for (int col = 0; col < cols; ++col) {
         const double s = (col + 1.0) / (cols + 1.0);
         const double z = size[2] * (row + 1.0) / (rows + 1.0);
-        double x = 0, y = 0;
+        double x = 0, y = 0;  // in the box's own frame, centred
         switch (f) {
-          case 0: x = centre.x - hx + s * 2 * hx; y = centre.y - hy; break;
-          case 1: x = centre.x + hx; y = centre.y - hy + s * 2 * hy; break;
-          case 2: x = centre.x + hx - s * 2 * hx; y = centre.y + hy; break;
-          default: x = centre.x - hx; y = centre.y + hy - s * 2 * hy; break;
+          case 0: x = -hx + s * 2 * hx; y = -hy; break;
+          case 1: x = hx; y = -hy + s * 2 * hy; break;
+          case 2: x = hx - s * 2 * hx; y = hy; break;
+          default: x = -hx; y = hy - s * 2 * hy; break;
         }
-        box.points_in_display.emplace_back(x, y, z);
-        box.labels.push_back(std::string(1, faces[f]) + std::to_string(row * cols + col + 1));
-        if (normals) normals->push_back(face_normals[f]);
+        box.points_in_display.emplace_back(centre.x + ca * x - sa * y, centre.y + sa * x + ca * y, z);
+        std::string label(1, faces[f]);
+        label.append(std::to_string(row * cols + col + 1));  // append: GCC 12 warns falsely on operator+ here
+        box.labels.push_back(std::move(label));
+        const cv::Vec3d& n = face_normals[f];
+        if (normals) normals->push_back(cv::Vec3d(ca * n[0] - sa * n[1], sa * n[0] + ca * n[1], 0));
       }
   return box;
 }
 
 CalibrationBox DefaultBox48(const DisplayGeometry& display) {
-  return MakeFaceGridBox(display, {160, 100, 60}, {display.width_mm / 2, display.height_mm / 2}, 4, 3, "box48");
+  return MakeFaceGridBox(display, {160, 100, 60}, {display.width_mm / 2, display.height_mm / 2}, 4, 3, "box48", nullptr,
+                         22.5);
 }
 
 }  // namespace mt

@@ -32,12 +32,17 @@ void WriteBoxFile(const std::string& path, const CalibrationBox& box);
 // centre at centre_xy, with cols x rows marks spread evenly over each of its
 // four vertical faces (south, east, north, west; labels "S1".."W12").
 // *normals, when given, receives each mark's outward face normal.
+// yaw_deg turns the box about its vertical axis (counter-clockwise seen from above).
 CalibrationBox MakeFaceGridBox(const DisplayGeometry& display, cv::Vec3d size_mm, cv::Point2d centre_xy, int cols,
-                               int rows, const std::string& name, std::vector<cv::Vec3d>* normals = nullptr);
+                               int rows, const std::string& name, std::vector<cv::Vec3d>* normals = nullptr,
+                               double yaw_deg = 0);
 
 // The shipped 48-point box: a 160 x 100 x 60 mm box centred on the display,
-// 4 columns x 3 rows of marks (z = 15, 30, 45 mm) on each vertical face.
-// From a camera at a low angle two faces are visible.
+// 4 columns x 3 rows of marks (z = 15, 30, 45 mm) on each vertical face,
+// turned 22.5 deg so that each camera of the three-camera layout
+// (bottom-left, bottom-right, top-middle) sees two faces obliquely. A face
+// seen squarely is a plane nearly parallel to the image, from which no
+// method separates focal length from distance.
 CalibrationBox DefaultBox48(const DisplayGeometry& display = {});
 
 }  // namespace mt

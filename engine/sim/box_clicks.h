@@ -21,14 +21,18 @@ namespace mt::sim {
 struct SimBox {
   CalibrationBox box;
   std::vector<cv::Vec3d> normals;  // outward normal of each mark's face
-  Aabb solid;                      // the box itself
+  Aabb solid;                      // the box itself, in its own frame (centred, unturned)
+  cv::Point2d centre_xy;           // where it stands
+  double yaw_deg = 0;              // how it is turned
+  // The box's frame from the display frame, for occlusion tests.
+  cv::Vec3d ToBoxFrame(const cv::Vec3d& p) const;
 };
 
 // A rectangular box of size_mm (x, y, z) standing on the glass with its
 // centre at centre_xy, with cols x rows marks on each of
 // its four vertical faces. MakeSimBox48() is the shipped box48.
 SimBox MakeSimBox(const DisplayGeometry& display, cv::Vec3d size_mm, cv::Point2d centre_xy, int cols, int rows,
-                  const std::string& name = "box");
+                  const std::string& name = "box", double yaw_deg = 0);
 SimBox MakeSimBox48(const DisplayGeometry& display);
 
 struct ClickOptions {

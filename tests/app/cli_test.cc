@@ -78,3 +78,112 @@ TEST(Cli, BadInputExitsTwoWithOneClearLine) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------- calibrate
+
+#include "engine/io/atomic_file.h"
+#include "engine/io/calibration_file.h"
+#include "engine/sim/box_clicks.h"
+
+namespace {
+
+struct CalFiles {
+  std::string box, clicks, out;
+  mt::Clicks clicks_data;
+};
+
+CalFiles WriteSimulatedClicks(const std::filesystem::path& dir) {
+  const mt::sim::Rig rig = mt::sim::MakeRig(mt::sim::RigOptions{});
+  const mt::sim::SimBox box = mt::sim::MakeSimBox48(rig.display);
+  CalFiles f{(dir / "box48.json").string(), (dir / "clicks.json").string(), (dir / "cal.yaml").string(), {}};
+  f.clicks_data = mt::sim::SimulateClicks(rig, box, mt::sim::ClickOptions{});
+  mt::WriteBoxFile(f.box, box.box);
+  mt::WriteClicksFile(f.clicks, f.clicks_data);
+  return f;
+}
+
+TEST(CliCalibrate, WritesTheCalibrationAndSummarisesIt) {
+  const auto dir = mt::testing::TempDir();
+  const CalFiles f = WriteSimulatedClicks(dir);
+  const CmdResult r = Exec("calibrate --box " + f.box + " --clicks " + f.clicks + " --out " + f.out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(LastLine(r.out));
+  EXPECT_EQ(j["command"], "calibrate");
+  ASSERT_EQ(j["cameras"].size(), 3u);
+  for (const auto& c : j["cameras"]) {
+    EXPECT_LT(c["rms_px"].get<double>(), 0.6) << c["name"];  // 0.25 px clicks
+    EXPECT_GT(c["reflections"].get<int>(), 0);
+    EXPECT_TRUE(c["params"].contains("f"));
+    EXPECT_TRUE(c["params"]["f"]["sd"].is_number());
+    EXPECT_TRUE(c["suspects"].empty());
+  }
+  EXPECT_EQ(j["pairs"].size(), 3u);
+  const mt::Calibration cal = mt::ReadCalibrationFile(f.out);
+  ASSERT_EQ(cal.cameras.size(), 3u);
+  EXPECT_TRUE(cal.cameras[0].tsai.has_value());
+  // OpenCV's model reproduces the clicks about as well as Tsai's
+  EXPECT_LT(cal.cameras[0].reprojection_rms_px.value(), 0.6);
+}
+
+TEST(CliCalibrate, AWrongClickIsNamed) {
+  const auto dir = mt::testing::TempDir();
+  CalFiles f = WriteSimulatedClicks(dir);
+  auto& pts = f.clicks_data.cameras.at("cam1").points;
+  int idx = -1;
+  for (size_t i = 0; i < pts.size() && idx < 0; ++i)
+    if (pts[i]) idx = static_cast<int>(i);
+  ASSERT_GE(idx, 0);
+  *pts[idx] += cv::Point2d(8, -6);  // 10 px off
+  mt::WriteClicksFile(f.clicks, f.clicks_data);
+  const CmdResult r = Exec("calibrate --box " + f.box + " --clicks " + f.clicks + " --out " + f.out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(LastLine(r.out));
+  bool named = false;
+  for (const auto& c : j["cameras"])
+    for (const auto& s : c["suspects"])
+      named = named || (c["name"] == "cam1" && s["group"] == "points" && s["index"] == idx);
+  EXPECT_TRUE(named) << j.dump();
+  EXPECT_NE(r.err.find("cam1: points[" + std::to_string(idx) + "]"), std::string::npos) << r.err;
+}
+
+TEST(CliCalibrate, BadInputExitsTwoNamingFileAndField) {
+  const auto dir = mt::testing::TempDir();
+  CalFiles f = WriteSimulatedClicks(dir);
+  // too few points in one camera, and nothing else to go on
+  for (auto& [name, cc] : f.clicks_data.cameras) {
+    cc.reflections.clear();
+    cc.display_corners.clear();
+  }
+  auto keep_only = [&](int n) {
+    int kept = 0;
+    for (auto& p : f.clicks_data.cameras.at("cam2").points)
+      if (p && ++kept > n) p.reset();
+    mt::WriteClicksFile(f.clicks, f.clicks_data);
+  };
+  keep_only(8);
+  CmdResult r = Exec("calibrate --method non-coplanar --box " + f.box + " --clicks " + f.clicks + " --out " + f.out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "mirrortrack: " + f.clicks + ": cameras.cam2: the non-coplanar method needs at least 11 points, got 8\n");
+  keep_only(4);  // four marks of one face: the coplanar method would need five
+  r = Exec("calibrate --box " + f.box + " --clicks " + f.clicks + " --out " + f.out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "mirrortrack: " + f.clicks + ": cameras.cam2: the coplanar method needs at least 5 points, got 4\n");
+  // coplanar points for the non-coplanar method: a box of marks on one face only
+  mt::CalibrationBox flat = mt::ReadBoxFile(f.box);
+  for (auto& p : flat.points_in_display) p.y = 100;
+  mt::WriteBoxFile(f.box, flat);
+  r = Exec("calibrate --method non-coplanar --box " + f.box + " --clicks " + f.clicks + " --out " + f.out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("coplanar"), std::string::npos) << r.err;
+  // a non-finite number
+  mt::WriteFileAtomic(f.clicks, R"({"box": "box48", "cameras": {"cam0": {"image_size": [640, 480], "points": [[1, 1e999]]}}})");
+  r = Exec("calibrate --box " + f.box + " --clicks " + f.clicks + " --out " + f.out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "mirrortrack: " + f.clicks + ": number out of range (non-finite values are not allowed)\n");
+  // a missing file
+  r = Exec("calibrate --box " + (dir / "nope.json").string() + " --clicks " + f.clicks + " --out " + f.out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("nope.json: cannot read"), std::string::npos) << r.err;
+}
+
+}  // namespace

@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -32,9 +33,10 @@ TEST(GuiWindow, OpensUnderXvfbAndKeepsRunning) {
   const auto shot = std::filesystem::path(MT_BINARY_DIR) / "gui_window.png";
   std::filesystem::remove(shot);
   // the program runs 6 s; the screenshot is taken at 4 s, while it is running
-  const std::string run = "DISPLAY=" + d + " " + MT_EXE + " gui --seconds 6 > /dev/null 2>&1 & pid=$!; sleep 4; " +
-                          "DISPLAY=" + d + " import -window root " + shot.string() + "; wait $pid";
-  const int status = std::system(("bash -c '" + run + "'").c_str());
+  std::ostringstream run;  // (a stream: GCC 12 warns falsely on long operator+ chains)
+  run << "bash -c 'DISPLAY=" << d << " " << MT_EXE << " gui --seconds 6 > /dev/null 2>&1 & pid=$!; sleep 4; DISPLAY="
+      << d << " import -window root " << shot.string() << "; wait $pid'";
+  const int status = std::system(run.str().c_str());
   kill(xvfb, SIGTERM);
   waitpid(xvfb, nullptr, 0);
   ASSERT_TRUE(WIFEXITED(status));

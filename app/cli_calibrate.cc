@@ -1,0 +1,119 @@
+#include "app/cli_calibrate.h"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "app/cli_common.h"
+#include "engine/calib/rig_calibration.h"
+#include "engine/core/error.h"
+
+namespace mt::cli {
+
+namespace {
+
+struct CalibrateArgs {
+  std::string box, clicks, out;
+  std::string method = "auto";
+  double click_sigma_px = 0.25;
+  bool box_only = false;
+  bool no_priors = false;
+  std::vector<double> display;  // W H
+};
+
+nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+int RunCalibrate(const CalibrateArgs& a) {
+  const CalibrationBox box = ReadBoxFile(a.box);
+  const Clicks clicks = ReadClicksFile(a.clicks, static_cast<int>(box.points_in_display.size()));
+  DisplayGeometry display;
+  bool have_display = false;
+  if (a.display.size() == 2) {
+    display = {a.display[0], a.display[1]};
+    have_display = true;
+  } else if (box.display) {
+    display = *box.display;
+    have_display = true;
+  }
+  for (const auto& [name, cc] : clicks.cameras) {
+    bool corners = false;
+    for (const auto& c : cc.display_corners) corners = corners || c.has_value();
+    if (corners && !have_display && !a.box_only)
+      throw InputError(a.clicks, "cameras." + name + ".display_corners",
+                       "display corners need the display size: add \"display\" to the box file or pass --display W H");
+    if (cc.image_size.width <= 0) throw InputError(a.clicks, "cameras." + name + ".image_size", "must be positive");
+  }
+  calib::RigCalibrationOptions o;
+  o.click_sigma_px = a.click_sigma_px;
+  o.use_reflections = o.use_display_corners = !a.box_only;
+  if (a.no_priors) o.focal_prior_fraction = o.center_prior_fraction = 0;
+  o.method = a.method == "non-coplanar" ? calib::TsaiMethod::kNonCoplanar
+             : a.method == "coplanar"   ? calib::TsaiMethod::kCoplanar
+                                        : calib::TsaiMethod::kAuto;
+  const calib::RigCalibrationResult r = calib::CalibrateRig(box, clicks, display, o);
+  if (!r.ok) {
+    const std::string detail = r.reason.substr(r.reason.find(": ") == std::string::npos ? 0 : r.reason.find(": ") + 2);
+    throw InputError(a.clicks, "cameras." + r.failed_camera, detail);
+  }
+  WriteCalibrationFile(a.out, r.calibration);
+
+  nlohmann::json cams = nlohmann::json::array();
+  for (const auto& c : r.cameras) {
+    nlohmann::json params = nlohmann::json::object();
+    for (size_t k = 0; k < c.tsai.param_names.size(); ++k)
+      params[c.tsai.param_names[k]] = {{"value", c.tsai.params[k]}, {"sd", Finite(c.tsai.stddev[k])}};
+    nlohmann::json suspects = nlohmann::json::array();
+    for (const auto& s : c.suspects) {
+      suspects.push_back({{"group", s.group}, {"index", s.index}, {"label", s.label}, {"error_px", s.error_px}});
+      std::fprintf(stderr, "mirrortrack: warning: %s: %s[%d] (%s) is %.1f px off the fit: check that click\n",
+                   s.camera.c_str(), s.group.c_str(), s.index, s.label.c_str(), s.error_px);
+    }
+    cams.push_back({{"name", c.name},
+                    {"method", c.tsai.coplanar ? "coplanar" : "non-coplanar"},
+                    {"points", c.points},
+                    {"reflections", c.reflections},
+                    {"display_corners", c.display_corners},
+                    {"rms_px", c.tsai.rms_px},
+                    {"max_px", c.tsai.max_px},
+                    {"opencv_rms_px", c.opencv_rms_px},
+                    {"converged", c.tsai.converged},
+                    {"params", params},
+                    {"suspects", suspects}});
+  }
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const auto& p : r.pairs)
+    pairs.push_back({{"first", p.first},
+                     {"second", p.second},
+                     {"baseline_mm", p.baseline_mm},
+                     {"rotation_deg", p.rotation_deg},
+                     {"common_points", p.common_points},
+                     {"epipolar_rms_px", p.epipolar_rms_px}});
+  PrintSummary({{"command", "calibrate"}, {"out", a.out}, {"cameras", cams}, {"pairs", pairs}});
+  return 0;
+}
+
+}  // namespace
+
+void AddCalibrateCommand(CLI::App& app, int& exit_code) {
+  auto a = std::make_shared<CalibrateArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate",
+      "Tsai calibration of every camera in a clicks file: box points, their mirror images in the glass and the display "
+      "corners; writes the calibration (OpenCV model + Tsai section) and prints residuals, parameter standard "
+      "deviations, suspect clicks and the stereo pairs");
+  cmd->add_option("--box", a->box, "Calibration box file (JSON, shared/spec)")->required();
+  cmd->add_option("--clicks", a->clicks, "Clicks file (JSON, shared/spec)")->required();
+  cmd->add_option("--out", a->out, "Calibration file to write (OpenCV FileStorage YAML)")->required();
+  cmd->add_option("--method", a->method, "auto (by the points' geometry), non-coplanar (>= 11 points) or coplanar (>= 5)")
+      ->check(CLI::IsMember({"auto", "non-coplanar", "coplanar"}))
+      ->capture_default_str();
+  cmd->add_option("--click-sigma", a->click_sigma_px, "Uncertainty of one click, pixels (1 sd per axis)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--display", a->display, "Display size W H in mm, when the box file has none")->expected(2);
+  cmd->add_flag("--box-only", a->box_only, "Ignore reflections and display corners (for comparison)");
+  cmd->add_flag("--no-priors", a->no_priors, "No webcam priors on focal length and principal point");
+  cmd->callback([a, &exit_code] { exit_code = Guarded([&] { return RunCalibrate(*a); }); });
+}
+
+}  // namespace mt::cli

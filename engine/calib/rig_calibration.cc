@@ -1,0 +1,152 @@
+#include "engine/calib/rig_calibration.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <opencv2/calib3d.hpp>
+
+#include "engine/calib/opencv_export.h"
+
+namespace mt::calib {
+
+void RigCalibrationOptions::Check() const {
+  tsai.Check();
+  if (!(click_sigma_px > 0)) throw std::invalid_argument("calibration: click sigma must be positive");
+  if (focal_prior_fraction < 0 || center_prior_fraction < 0)
+    throw std::invalid_argument("calibration: prior fractions must be >= 0");
+}
+
+namespace {
+
+const char* kCornerLabels[4] = {"BL", "BR", "TR", "TL"};
+
+struct Gathered {
+  std::vector<TsaiPoint> points;
+  std::vector<std::pair<std::string, int>> source;  // group and index of each point
+};
+
+Gathered Gather(const CalibrationBox& box, const CameraClicks& cc, const DisplayGeometry& d,
+                const RigCalibrationOptions& o, const std::string& cam, CameraReport* rep) {
+  Gathered g;
+  auto label_of = [&](size_t i) { return i < box.labels.size() ? box.labels[i] : std::to_string(i); };
+  for (size_t i = 0; i < cc.points.size() && i < box.points_in_display.size(); ++i) {
+    if (!cc.points[i]) continue;
+    g.points.push_back({box.points_in_display[i], *cc.points[i], o.click_sigma_px, cam + " point " + label_of(i)});
+    g.source.emplace_back("points", static_cast<int>(i));
+    ++rep->points;
+  }
+  if (o.use_reflections)
+    for (size_t i = 0; i < cc.reflections.size() && i < box.points_in_display.size(); ++i) {
+      if (!cc.reflections[i]) continue;
+      const cv::Point3d& p = box.points_in_display[i];
+      g.points.push_back({cv::Point3d(p.x, p.y, -p.z), *cc.reflections[i], o.click_sigma_px,
+                          cam + " reflection " + label_of(i)});
+      g.source.emplace_back("reflections", static_cast<int>(i));
+      ++rep->reflections;
+    }
+  if (o.use_display_corners) {
+    const cv::Point3d corners[4] = {{0, 0, 0}, {d.width_mm, 0, 0}, {d.width_mm, d.height_mm, 0}, {0, d.height_mm, 0}};
+    for (size_t i = 0; i < cc.display_corners.size() && i < 4; ++i) {
+      if (!cc.display_corners[i]) continue;
+      g.points.push_back({corners[i], *cc.display_corners[i], o.click_sigma_px,
+                          cam + " display corner " + kCornerLabels[i]});
+      g.source.emplace_back("display_corners", static_cast<int>(i));
+      ++rep->display_corners;
+    }
+  }
+  return g;
+}
+
+StereoPairReport Pair(const CameraModel& a, const CameraModel& b, const CameraClicks& ca, const CameraClicks& cb) {
+  StereoPairReport p;
+  p.first = a.name;
+  p.second = b.name;
+  p.second_from_first_R = b.cam_from_display_R * a.cam_from_display_R.t();
+  p.second_from_first_t = b.cam_from_display_t - p.second_from_first_R * a.cam_from_display_t;
+  p.baseline_mm = cv::norm(p.second_from_first_t);
+  cv::Vec3d rvec;
+  cv::Rodrigues(cv::Mat(p.second_from_first_R), rvec);
+  p.rotation_deg = cv::norm(rvec) * 180 / CV_PI;
+  // essential matrix E = [t]x R; lines in normalised coordinates, distances in pixels
+  const cv::Vec3d& t = p.second_from_first_t;
+  const cv::Matx33d tx(0, -t[2], t[1], t[2], 0, -t[0], -t[1], t[0], 0);
+  const cv::Matx33d E = tx * p.second_from_first_R;
+  double sum2 = 0;
+  for (size_t i = 0; i < ca.points.size() && i < cb.points.size(); ++i) {
+    if (!ca.points[i] || !cb.points[i]) continue;
+    std::vector<cv::Point2d> na, nb;
+    cv::undistortPoints(std::vector<cv::Point2d>{*ca.points[i]}, na, a.camera_matrix, a.distortion);
+    cv::undistortPoints(std::vector<cv::Point2d>{*cb.points[i]}, nb, b.camera_matrix, b.distortion);
+    const cv::Vec3d l = E * cv::Vec3d(na[0].x, na[0].y, 1);
+    const double d_norm = std::abs(l.dot(cv::Vec3d(nb[0].x, nb[0].y, 1))) / std::hypot(l[0], l[1]);
+    const double d_px = d_norm * 0.5 * (b.camera_matrix(0, 0) + b.camera_matrix(1, 1));
+    sum2 += d_px * d_px;
+    ++p.common_points;
+  }
+  p.epipolar_rms_px = p.common_points ? std::sqrt(sum2 / p.common_points) : 0;
+  return p;
+}
+
+}  // namespace
+
+RigCalibrationResult CalibrateRig(const CalibrationBox& box, const Clicks& clicks, const DisplayGeometry& display,
+                                  const RigCalibrationOptions& o) {
+  o.Check();
+  RigCalibrationResult res;
+  res.calibration.display = display;
+  for (const auto& [name, cc] : clicks.cameras) {
+    CameraReport rep;
+    rep.name = name;
+    const Gathered g = Gather(box, cc, display, o, name, &rep);
+    const TsaiCamera constants = TsaiCamera::FromSensor(cc.sensor, cc.image_size);
+    TsaiOptions to = o.tsai;
+    if (!cc.sensor) {
+      const double f0 = (cc.image_size.width / 2.0) / std::tan(30 * CV_PI / 180);
+      if (o.focal_prior_fraction > 0) {
+        to.focal_prior_px = f0;
+        to.focal_prior_sigma = o.focal_prior_fraction * f0;
+      }
+      if (o.center_prior_fraction > 0) to.center_prior_sigma_px = o.center_prior_fraction * cc.image_size.width;
+    }
+    switch (o.method) {
+      case TsaiMethod::kAuto: rep.tsai = CalibrateTsai(g.points, constants, to); break;
+      case TsaiMethod::kNonCoplanar: rep.tsai = CalibrateTsaiNonCoplanar(g.points, constants, to); break;
+      case TsaiMethod::kCoplanar: rep.tsai = CalibrateTsaiCoplanar(g.points, constants, to); break;
+    }
+    if (!rep.tsai.ok) {
+      res.reason = name + ": " + rep.tsai.reason;
+      res.failed_camera = name;
+      res.cameras.push_back(std::move(rep));
+      return res;
+    }
+    for (int s : rep.tsai.suspects) {
+      const auto& [group, index] = g.source[s];
+      const std::string& label = g.points[s].label;
+      rep.suspects.push_back({name, group, index, label.substr(label.rfind(' ') + 1), cv::norm(rep.tsai.residuals_px[s])});
+    }
+    const OpenCvExport ex = ToOpenCvModel(rep.tsai.camera, cc.image_size, name);
+    rep.opencv_model_difference_px = ex.max_model_difference_px;
+    std::vector<cv::Point3d> w;
+    for (const auto& p : g.points) w.push_back(p.world);
+    const std::vector<cv::Point2d> px = ex.model.Project(w);
+    double s2 = 0;
+    for (size_t i = 0; i < px.size(); ++i) s2 += (px[i] - g.points[i].pixel).dot(px[i] - g.points[i].pixel);
+    rep.opencv_rms_px = std::sqrt(s2 / px.size());
+    CameraCalibration cal;
+    cal.model = ex.model;
+    cal.reprojection_rms_px = rep.opencv_rms_px;
+    const TsaiCamera& t = rep.tsai.camera;
+    cal.tsai = TsaiSection{t.f, t.kappa1, t.sx, t.cx_px, t.cy_px, t.dx_mm, t.dy_mm};
+    res.calibration.cameras.push_back(cal);
+    res.cameras.push_back(std::move(rep));
+  }
+  const auto& cams = res.calibration.cameras;
+  for (size_t i = 0; i < cams.size(); ++i)
+    for (size_t j = i + 1; j < cams.size(); ++j)
+      res.pairs.push_back(Pair(cams[i].model, cams[j].model, clicks.cameras.at(cams[i].model.name),
+                               clicks.cameras.at(cams[j].model.name)));
+  res.ok = true;
+  return res;
+}
+
+}  // namespace mt::calib

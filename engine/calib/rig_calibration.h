@@ -1,0 +1,75 @@
+#pragma once
+// Calibration of every camera of a rig from one placement of the box on the
+// display: each camera by Tsai's method from all the click groups it has —
+// the box points, their mirror images in the glass (the known points
+// (x, y, -z)) and the display corners — which together condition a low-angle
+// camera far better than the box alone. Then the pairwise stereo geometry.
+
+#include <string>
+#include <vector>
+
+#include "engine/calib/tsai.h"
+#include "engine/io/box_file.h"
+#include "engine/io/calibration_file.h"
+#include "engine/io/clicks_file.h"
+
+namespace mt::calib {
+
+enum class TsaiMethod { kAuto, kNonCoplanar, kCoplanar };
+
+struct RigCalibrationOptions {
+  TsaiOptions tsai;
+  TsaiMethod method = TsaiMethod::kAuto;
+  double click_sigma_px = 0.25;  // uncertainty of one click, pixels (1 sd per axis)
+  bool use_reflections = true;   // use the clicked mirror images
+  bool use_display_corners = true;
+  // Weak webcam priors for cameras without a "sensor" entry (pixel units):
+  // f about that of a 60 deg horizontal field of view, sd this fraction of it;
+  // the principal point about the image centre, sd this fraction of the
+  // width. They decide only what the clicks leave open. 0 = off.
+  double focal_prior_fraction = 0.25;
+  double center_prior_fraction = 0.05;
+  void Check() const;
+};
+
+// A click whose residual is far beyond the rest: named, not averaged in.
+struct SuspectClick {
+  std::string camera;
+  std::string group;   // "points", "reflections", "display_corners"
+  int index = 0;       // into that list of the clicks file
+  std::string label;   // e.g. "S3" or "BR"
+  double error_px = 0;
+};
+
+struct CameraReport {
+  std::string name;
+  int points = 0, reflections = 0, display_corners = 0;
+  TsaiResult tsai;
+  double opencv_rms_px = 0;            // cv::projectPoints of the exported model against the clicks
+  double opencv_model_difference_px = 0;
+  std::vector<SuspectClick> suspects;
+};
+
+struct StereoPairReport {
+  std::string first, second;
+  double baseline_mm = 0;
+  double rotation_deg = 0;           // angle of the relative rotation
+  cv::Matx33d second_from_first_R;   // x2 = R x1 + t
+  cv::Vec3d second_from_first_t;
+  int common_points = 0;
+  double epipolar_rms_px = 0;        // distance of clicks in `second` from the epipolar lines of `first`
+};
+
+struct RigCalibrationResult {
+  bool ok = false;
+  std::string reason;        // for the first camera that failed: "cam2: ..."
+  std::string failed_camera;
+  std::vector<CameraReport> cameras;
+  std::vector<StereoPairReport> pairs;
+  Calibration calibration;   // as written to the calibration file
+};
+
+RigCalibrationResult CalibrateRig(const CalibrationBox& box, const Clicks& clicks, const DisplayGeometry& display,
+                                  const RigCalibrationOptions& options);
+
+}  // namespace mt::calib

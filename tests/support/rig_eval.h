@@ -1,0 +1,91 @@
+#pragma once
+// Calibration quality as the tracker feels it: triangulate a grid over the
+// display volume (z 0..40 mm) from noise-free projections through the true
+// cameras, using the estimated cameras, and report the RMS 3D error.
+// Also OpenCV's calibrateCamera on the same clicks, the baseline.
+
+#include <opencv2/calib3d.hpp>
+
+#include "engine/calib/rig_calibration.h"
+#include "engine/sim/box_clicks.h"
+#include "engine/stereo/triangulate.h"
+
+namespace mt::testing {
+
+inline double TriangulationRms(const std::vector<CameraModel>& truth, const std::vector<CameraModel>& estimate,
+                               const DisplayGeometry& d, int* n_points = nullptr) {
+  double s2 = 0;
+  int n = 0;
+  for (double z : {0.0, 10.0, 20.0, 30.0, 40.0})
+    for (double x = 20; x <= d.width_mm - 20; x += 40)
+      for (double y = 20; y <= d.height_mm - 20; y += 35) {
+        const cv::Point3d p(x, y, z);
+        std::vector<stereo::Observation> obs;
+        for (size_t c = 0; c < truth.size(); ++c) {
+          if (truth[c].ToCamera(p)[2] < 1) continue;
+          const cv::Point2d px = truth[c].Project(p);
+          if (truth[c].InImage(px)) obs.push_back({&estimate[c], px});
+        }
+        if (obs.size() < 2) continue;
+        const auto t = stereo::Triangulate(obs);
+        if (!t) continue;
+        const cv::Point3d e = t->point_in_display - p;
+        s2 += e.dot(e);
+        ++n;
+      }
+  if (n_points) *n_points = n;
+  return n ? std::sqrt(s2 / n) : 1e9;
+}
+
+// OpenCV's calibrateCamera, one view of known 3D points per camera (which
+// needs an intrinsic guess: a typical webcam's 60 deg field of view, the
+// image centre), default 5-coefficient distortion.
+inline std::vector<CameraModel> OpenCvBaseline(const CalibrationBox& box, const Clicks& clicks, const DisplayGeometry& d,
+                                               bool all_groups) {
+  std::vector<CameraModel> out;
+  for (const auto& [name, cc] : clicks.cameras) {
+    std::vector<cv::Point3f> obj;
+    std::vector<cv::Point2f> img;
+    for (size_t i = 0; i < cc.points.size(); ++i)
+      if (cc.points[i]) {
+        obj.emplace_back(box.points_in_display[i]);
+        img.emplace_back(*cc.points[i]);
+      }
+    if (all_groups) {
+      for (size_t i = 0; i < cc.reflections.size(); ++i)
+        if (cc.reflections[i]) {
+          const auto& p = box.points_in_display[i];
+          obj.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(-p.z));
+          img.emplace_back(*cc.reflections[i]);
+        }
+      const cv::Point3f corners[4] = {{0, 0, 0}, {static_cast<float>(d.width_mm), 0, 0},
+                                      {static_cast<float>(d.width_mm), static_cast<float>(d.height_mm), 0},
+                                      {0, static_cast<float>(d.height_mm), 0}};
+      for (size_t i = 0; i < cc.display_corners.size(); ++i)
+        if (cc.display_corners[i]) {
+          obj.push_back(corners[i]);
+          img.emplace_back(*cc.display_corners[i]);
+        }
+    }
+    const double f0 = 0.866 * cc.image_size.width;  // (w/2) / tan(30 deg)
+    cv::Mat K = (cv::Mat_<double>(3, 3) << f0, 0, (cc.image_size.width - 1) / 2.0, 0, f0,
+                 (cc.image_size.height - 1) / 2.0, 0, 0, 1);
+    cv::Mat D = cv::Mat::zeros(1, 5, CV_64F);
+    std::vector<cv::Mat> rv, tv;
+    cv::calibrateCamera(std::vector<std::vector<cv::Point3f>>{obj}, std::vector<std::vector<cv::Point2f>>{img},
+                        cc.image_size, K, D, rv, tv, cv::CALIB_USE_INTRINSIC_GUESS);
+    CameraModel m;
+    m.name = name;
+    m.image_size = cc.image_size;
+    m.camera_matrix = cv::Matx33d(K);
+    m.distortion = cv::Vec<double, 5>(D.ptr<double>());
+    cv::Mat R;
+    cv::Rodrigues(rv[0], R);
+    m.cam_from_display_R = cv::Matx33d(R);
+    m.cam_from_display_t = cv::Vec3d(tv[0].ptr<double>());
+    out.push_back(m);
+  }
+  return out;
+}
+
+}  // namespace mt::testing
