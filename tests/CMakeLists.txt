@@ -27,4 +27,4 @@ target_link_libraries(sim_bench PRIVATE mt_sim benchmark::benchmark)
 mt_target_defaults(sim_bench)
 
 mt_add_test(calib_test SOURCES engine/calib/tsai_model_test.cc engine/calib/tsai_test.cc DEPS mt_calib)
-mt_add_test(rig_calib_test SOURCES engine/calib/rig_calibration_test.cc DEPS mt_calib mt_sim mt_stereo)
+mt_add_test(rig_calib_test SOURCES engine/calib/rig_calibration_test.cc engine/calib/tsai_real_data_test.cc DEPS mt_calib mt_sim mt_stereo)

@@ -37,14 +37,18 @@ namespace {
 
 // ------------------------------------------------------------------ residuals
 
+// Undistorted sensor-plane point (Xu, Yu) of world point p: Pc = R p + T
+// with Willson's R = Rz Ry Rx, then the pinhole.
 template <class T>
-void RotateWillson(const T* a, const double* p, T* out) {
+void ProjectUndistorted(const T* a, const T* txy, const T* tz, const T* f, const double* p, T* xu, T* yu) {
   using std::cos;
   using std::sin;
   const T sa = sin(a[0]), ca = cos(a[0]), sb = sin(a[1]), cb = cos(a[1]), sg = sin(a[2]), cg = cos(a[2]);
-  out[0] = cb * cg * p[0] + (cg * sa * sb - ca * sg) * p[1] + (sa * sg + ca * cg * sb) * p[2];
-  out[1] = cb * sg * p[0] + (sa * sb * sg + ca * cg) * p[1] + (ca * sb * sg - cg * sa) * p[2];
-  out[2] = -sb * p[0] + cb * sa * p[1] + ca * cb * p[2];
+  const T x = cb * cg * p[0] + (cg * sa * sb - ca * sg) * p[1] + (sa * sg + ca * cg * sb) * p[2] + txy[0];
+  const T y = cb * sg * p[0] + (sa * sb * sg + ca * cg) * p[1] + (ca * sb * sg - cg * sa) * p[2] + txy[1];
+  const T z = -sb * p[0] + cb * sa * p[1] + ca * cb * p[2] + tz[0];
+  *xu = f[0] * x / z;
+  *yu = f[0] * y / z;
 }
 
 // Willson's objective: undistorted sensor-plane error.
@@ -53,12 +57,8 @@ struct SensorResidual {
   template <class T>
   bool operator()(const T* ang, const T* txy, const T* tz, const T* kappa, const T* f, const T* sx, const T* c,
                   T* r) const {
-    T pc[3];
-    RotateWillson(ang, w, pc);
-    pc[0] += txy[0];
-    pc[1] += txy[1];
-    pc[2] += tz[0];
-    const T xu1 = f[0] * pc[0] / pc[2], yu1 = f[0] * pc[1] / pc[2];
+    T xu1, yu1;
+    ProjectUndistorted(ang, txy, tz, f, w, &xu1, &yu1);
     const T xd = dpx * (Xf - c[0]) / sx[0], yd = dpy * (Yf - c[1]);
     const T k = 1.0 + kappa[0] * (xd * xd + yd * yd);
     r[0] = xu1 - xd * k;
@@ -74,12 +74,8 @@ struct PixelResidual {
   template <class T>
   bool operator()(const T* ang, const T* txy, const T* tz, const T* kappa, const T* f, const T* sx, const T* c,
                   T* r) const {
-    T pc[3];
-    RotateWillson(ang, w, pc);
-    pc[0] += txy[0];
-    pc[1] += txy[1];
-    pc[2] += tz[0];
-    const T xu = f[0] * pc[0] / pc[2], yu = f[0] * pc[1] / pc[2];
+    T xu, yu;
+    ProjectUndistorted(ang, txy, tz, f, w, &xu, &yu);
     const T ru2 = xu * xu + yu * yu;
     T s(1.0);
     for (int i = 0; i < 12; ++i) {
@@ -195,9 +191,15 @@ int RunStage(const std::vector<TsaiPoint>& pts, const std::vector<cv::Point3d>& 
 
 // ------------------------------------------------------------------ closed form
 
+// Sensor coordinates the linear steps work on: distorted, then undistorted
+// by the current kappa1 guess (0 in Tsai's own derivation).
 std::vector<cv::Point2d> DistortedSensor(const std::vector<TsaiPoint>& pts, const TsaiCamera& c) {
   std::vector<cv::Point2d> d;
-  for (const auto& p : pts) d.emplace_back(c.dpx() * (p.pixel.x - c.cx_px) / c.sx, c.dpy() * (p.pixel.y - c.cy_px));
+  for (const auto& p : pts) {
+    const double xd = c.dpx() * (p.pixel.x - c.cx_px) / c.sx, yd = c.dpy() * (p.pixel.y - c.cy_px);
+    const double k = 1 + c.kappa1 * (xd * xd + yd * yd);
+    d.emplace_back(xd * k, yd * k);
+  }
   return d;
 }
 
@@ -606,7 +608,8 @@ bool CoplanarInitOnSubset(const std::vector<TsaiPoint>& pts, const std::vector<i
 
 enum class Method { kAuto, kNonCoplanar, kCoplanar };
 
-TsaiResult Solve(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants, const TsaiOptions& o, Method method) {
+TsaiResult Solve(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants, const TsaiOptions& o, Method method,
+                 bool mirror_tried = false) {
   o.Check();
   TsaiResult res;
   std::vector<cv::Point3d> world;
@@ -670,21 +673,37 @@ TsaiResult Solve(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants,
   // the coplanar one on the plane holding most points (a box face seen
   // squarely, with its mirror image, is one plane). Each is refined with all
   // points; the lowest cost wins.
+  // Strong lens distortion throws the linear steps far off; they also run on
+  // pixels undistorted by a few guesses of kappa1 (as a share of the largest
+  // radius seen), and each start is refined.
+  double r2_max = 0;
+  for (const auto& p : pts) {
+    const double xd = start.dpx() * (p.pixel.x - start.cx_px), yd = start.dpy() * (p.pixel.y - start.cy_px);
+    r2_max = std::max(r2_max, xd * xd + yd * yd);
+  }
   std::vector<TsaiCamera> starts;
   std::string why_nc, why_cc;
-  if (!all_coplanar) {
-    TsaiCamera c = start;
-    if (NonCoplanarInit(pts, world, &c, &why_nc, false)) starts.push_back(c);
-  }
   const std::vector<int> plane = all_coplanar ? [&] {
     std::vector<int> v(pts.size());
     for (size_t i = 0; i < v.size(); ++i) v[i] = static_cast<int>(i);
     return v;
   }()
                                               : DominantPlane(world, 1e-3 * std::max(1.0, extent));
-  if (plane.size() >= 5) {
-    TsaiCamera c = start;
-    if (CoplanarInitOnSubset(pts, plane, &c, &why_cc)) starts.push_back(c);
+  for (double share : {0.0, -0.2, 0.25, 0.5, 1.0}) {
+    TsaiCamera guess = start;
+    guess.kappa1 = r2_max > 0 ? share / r2_max : 0;
+    if (!all_coplanar) {
+      TsaiCamera c = guess;
+      if (NonCoplanarInit(pts, world, &c, share == 0 ? &why_nc : &why_cc, false)) {
+        c.kappa1 = guess.kappa1;
+        starts.push_back(c);
+      }
+    }
+    if (plane.size() >= 5) {
+      TsaiCamera c = guess;
+      std::string why;
+      if (CoplanarInitOnSubset(pts, plane, &c, share == 0 ? &why_cc : &why)) starts.push_back(c);
+    }
   }
   if (starts.empty()) {
     res.reason = !why_nc.empty() ? why_nc : !why_cc.empty() ? why_cc : "no plausible camera fits the points";
@@ -724,6 +743,16 @@ TsaiResult Solve(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants,
     res.ok = false;
     res.reason = "the points do not fit one camera (median residual " + std::to_string(norms[norms.size() / 2]) +
                  " px): check the box file and the order of the clicks";
+    // A left-handed world frame fits no rotation (a DLT would absorb it):
+    // say so when the mirrored points fit.
+    std::vector<TsaiPoint> mirrored = pts;
+    for (auto& p : mirrored) p.world.z = -p.world.z;
+    if (!mirror_tried) {
+      const TsaiResult m = Solve(mirrored, constants, o, method, true);
+      if (m.ok)
+        res.reason = "the points form a left-handed frame: they fit a camera (RMS " + std::to_string(m.rms_px) +
+                     " px) only with one axis mirrored; mirror one axis of the box file (e.g. negate z)";
+    }
   }
   return res;
 }
