@@ -1,15 +1,16 @@
 include(GoogleTest)
 set(MT_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "shared reference data")
 
-mt_add_test(core_test SOURCES engine/core/camera_test.cc DEPS mt_core)
+mt_add_test(core_test SOURCES engine/core/camera_test.cc engine/core/error_test.cc DEPS mt_core)
 mt_add_test(io_test
   SOURCES engine/io/box_file_test.cc engine/io/clicks_file_test.cc engine/io/calibration_file_test.cc
-          engine/io/csv_test.cc engine/io/session_test.cc engine/io/source_test.cc engine/io/atomic_file_test.cc
+          engine/io/csv_test.cc engine/io/session_test.cc engine/io/source_test.cc engine/io/atomic_file_test.cc engine/io/json_cursor_test.cc
   DEPS mt_io)
 mt_add_test(sim_test
   SOURCES engine/sim/rig_test.cc engine/sim/ray_scene_test.cc engine/sim/renderer_test.cc
           engine/sim/session_writer_test.cc engine/sim/box_clicks_test.cc engine/sim/depth_hand_test.cc
-  DEPS mt_sim)
+          engine/sim/scene_test.cc engine/sim/sim_source_test.cc engine/stereo/triangulate_test.cc
+  DEPS mt_sim mt_stereo)
 mt_add_test(cli_test SOURCES app/cli_test.cc DEPS mt_io mt_sim)
 target_compile_definitions(cli_test PRIVATE MT_EXE="$<TARGET_FILE:mirrortrack>")
 add_dependencies(cli_test mirrortrack)
@@ -26,5 +27,5 @@ add_executable(sim_bench bench/sim_bench.cc)
 target_link_libraries(sim_bench PRIVATE mt_sim benchmark::benchmark)
 mt_target_defaults(sim_bench)
 
-mt_add_test(calib_test SOURCES engine/calib/tsai_model_test.cc engine/calib/tsai_test.cc DEPS mt_calib)
+mt_add_test(calib_test SOURCES engine/calib/tsai_model_test.cc engine/calib/tsai_test.cc engine/calib/opencv_export_test.cc DEPS mt_calib)
 mt_add_test(rig_calib_test SOURCES engine/calib/rig_calibration_test.cc engine/calib/tsai_real_data_test.cc DEPS mt_calib mt_sim mt_stereo)

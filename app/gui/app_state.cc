@@ -26,7 +26,7 @@ AppState::AppState(const AppOptions& o) : options_(o), playing_(o.playing) {
   marks_.resize(camera_names_.size());
   view_states.resize(camera_names_.size());
   if (o.background_fetch) pump_ = std::make_unique<FramePump>(source_.get());
-  Seek(0);
+  if (!o.defer_textures) Seek(0);
 }
 
 AppState::~AppState() = default;

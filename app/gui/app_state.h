@@ -23,6 +23,7 @@ struct AppOptions {
   bool playing = true;
   bool background_fetch = true;  // false: frames load synchronously (snapshots, tests)
   bool show_timings = true;      // false: no measured times on screen, so snapshots repeat
+  bool defer_textures = false;   // true: load no frame until Seek (no GL context yet)
 };
 
 // A ground-truth fingertip as one camera sees it.

@@ -31,10 +31,13 @@ struct ImGuiContextScope {
 
 int RunGui(const std::string& session_dir, double max_seconds) {
   ImGuiContextScope imgui;
-  std::unique_ptr<Backend> backend = MakeWindowBackend(1440, 900, "mirrortrack");
+  // the session first: a broken one is bad input (exit 2) with or without a display
   AppOptions o;
   o.session_dir = session_dir;
+  o.defer_textures = true;
   AppState app(o);
+  std::unique_ptr<Backend> backend = MakeWindowBackend(1440, 900, "mirrortrack");
+  app.Seek(0);
   const double t0 = Now();
   while (backend->NewFrame()) {
     app.Update(Now());

@@ -11,6 +11,7 @@
 #include "engine/io/atomic_file.h"
 #include "engine/io/csv.h"
 #include "engine/io/session.h"
+#include "engine/sim/box_clicks.h"
 
 namespace fs = std::filesystem;
 
@@ -76,6 +77,12 @@ SimSessionSummary WriteMirrorSession(const std::string& dir, const MirrorSession
     fs::create_directories(fs::path(dir) / c.name);
   }
   WriteCalibrationFile((fs::path(dir) / "calibration.yaml").string(), rig.ToCalibration());
+  // the shipped box clicked in every camera (0.25 px), to try `calibrate` on
+  const SimBox box = MakeSimBox48(rig.display);
+  ClickOptions clicks;
+  clicks.seed = o.seed;
+  WriteBoxFile((fs::path(dir) / "box48.json").string(), box.box);
+  WriteClicksFile((fs::path(dir) / "clicks.json").string(), SimulateClicks(rig, box, clicks));
 
   std::vector<std::vector<GroundTruthTipRow>> gt(o.frames);
   std::vector<std::vector<GroundTruthViewRow>> views(o.frames);

@@ -1,7 +1,8 @@
 #pragma once
 // Writes simulated sessions per the spec, with ground truth: a mirror
 // session (frames of every camera, calibration.yaml with the true models,
-// groundtruth.csv and groundtruth_cameras.csv) or a depth session.
+// groundtruth.csv and groundtruth_cameras.csv, and box48.json + clicks.json:
+// the shipped box clicked in every camera) or a depth session.
 
 #include <cstdint>
 #include <functional>
