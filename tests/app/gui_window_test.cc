@@ -34,7 +34,12 @@ TEST(GuiWindow, OpensUnderXvfbAndKeepsRunning) {
   std::filesystem::remove(shot);
   // the program runs 6 s; the screenshot is taken at 4 s, while it is running
   std::ostringstream run;  // (a stream: GCC 12 warns falsely on long operator+ chains)
-  run << "bash -c 'DISPLAY=" << d << " " << MT_EXE << " gui --seconds 6 > /dev/null 2>&1 & pid=$!; sleep 4; DISPLAY="
+  // Under LeakSanitizer the GL driver's own allocations show up as leaks of an
+  // "<unknown module>": the driver is unloaded at exit, so they cannot be
+  // told apart by library. The same app code is leak-checked offscreen by
+  // the snapshot tests; here only the window's life is tested.
+  run << "bash -c 'LSAN_OPTIONS=detect_leaks=0 DISPLAY=" << d << " " << MT_EXE
+      << " gui --seconds 6 > /dev/null 2>&1 & pid=$!; sleep 4; DISPLAY="
       << d << " import -window root " << shot.string() << "; wait $pid'";
   const int status = std::system(run.str().c_str());
   kill(xvfb, SIGTERM);
