@@ -10,18 +10,24 @@ function(mt_target_defaults target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(MIRRORTRACK_SANITIZE)
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    # -O1: sanitizers need no more, and it compiles far faster than -O2
+    target_compile_options(${target} PRIVATE -O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()
 
-# mt_add_library(name SOURCES ... DEPS ...): a static library whose include
-# root is the repository root ("engine/calib/tsai.h").
+# mt_add_library(name SOURCES ... DEPS ... [PCH headers...]): a static
+# library whose include root is the repository root ("engine/calib/tsai.h").
+# PCH: heavy third-party headers most of its files include, precompiled once
+# (a cold build on CI's two cores is dominated by parsing them).
 function(mt_add_library name)
-  cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(A "" "" "SOURCES;DEPS;PCH" ${ARGN})
   add_library(${name} STATIC ${A_SOURCES})
   target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PUBLIC ${A_DEPS})
+  if(A_PCH)
+    target_precompile_headers(${name} PRIVATE ${A_PCH})
+  endif()
   mt_target_defaults(${name})
 endfunction()
 
@@ -31,6 +37,7 @@ function(mt_add_test name)
   cmake_parse_arguments(A "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${A_SOURCES})
   target_link_libraries(${name} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main)
+  target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <opencv2/core.hpp> <string> <vector>)
   target_compile_definitions(${name} PRIVATE
     MT_SHARED_DATA_DIR="${MT_SHARED_DATA_DIR}"
     MT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

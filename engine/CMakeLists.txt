@@ -8,12 +8,14 @@ mt_add_library(mt_core
 mt_add_library(mt_io
   SOURCES io/atomic_file.cc io/json_cursor.cc io/box_file.cc io/clicks_file.cc
           io/calibration_file.cc io/csv.cc io/session.cc io/source.cc io/recorder.cc
-  DEPS mt_core opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json Threads::Threads)
+  DEPS mt_core opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json Threads::Threads
+  PCH <opencv2/core.hpp> <nlohmann/json.hpp> <string> <vector>)
 
 mt_add_library(mt_sim
   SOURCES sim/rig.cc sim/scene.cc sim/ray_scene.cc sim/renderer.cc sim/session_writer.cc
           sim/box_clicks.cc sim/depth_hand.cc sim/sim_source.cc
-  DEPS mt_io opencv_imgproc)
+  DEPS mt_io opencv_imgproc
+  PCH <opencv2/core.hpp> <string> <vector>)
 
 find_package(Ceres REQUIRED)
 mt_add_library(mt_calib

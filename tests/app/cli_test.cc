@@ -187,3 +187,34 @@ TEST(CliCalibrate, BadInputExitsTwoNamingFileAndField) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------- sessions
+
+namespace {
+
+// A broken session file is bad input for any command that opens the session;
+// `gui` opens it before any window, so no display is needed for this.
+TEST(CliSession, BrokenSessionFilesExitTwoNamingFileAndField) {
+  const auto dir = mt::testing::TempDir() / "s";
+  ASSERT_EQ(Exec("simulate --out " + dir.string() + " --frames 2").code, 0);
+  const std::string cal = (dir / "calibration.yaml").string();
+  const std::string good_cal = mt::ReadTextFile(cal);
+  std::string bad = good_cal;
+  bad.replace(bad.find("image_width"), 11, "image_wide");
+  mt::WriteFileAtomic(cal, bad);
+  CmdResult r = Exec("gui " + dir.string() + " --seconds 1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "mirrortrack: " + cal + ": cam0.image_width: missing\n");
+  mt::WriteFileAtomic(cal, good_cal);
+  const std::string gt = (dir / "groundtruth.csv").string();
+  mt::WriteFileAtomic(gt, "frame,id,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,touching\n0,0,1,2,3,4,5,maybe\n");
+  r = Exec("gui " + dir.string() + " --seconds 1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "mirrortrack: " + gt + ": line 2: touching: expected 0 or 1, got 'maybe'\n");
+  mt::WriteFileAtomic((dir / "session.json").string(), R"({"kind": "mirror", "frames": "many", "cameras": ["cam0"]})");
+  r = Exec("gui " + dir.string() + " --seconds 1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "mirrortrack: " + (dir / "session.json").string() + ": frames: expected an integer\n");
+}
+
+}  // namespace

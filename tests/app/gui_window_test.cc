@@ -18,12 +18,17 @@
 
 namespace {
 
-bool Have(const char* tool) { return std::system((std::string("command -v ") + tool + " >/dev/null 2>&1").c_str()) == 0; }
+bool Have(const char* tool) {
+  std::ostringstream cmd;
+  cmd << "command -v " << tool << " >/dev/null 2>&1";
+  return std::system(cmd.str().c_str()) == 0;
+}
 
 TEST(GuiWindow, OpensUnderXvfbAndKeepsRunning) {
   if (!Have("Xvfb") || !Have("import")) GTEST_SKIP() << "Xvfb or ImageMagick not installed (cmake/setup.sh installs them)";
   const int display = 90 + static_cast<int>(::getpid() % 9);
-  const std::string d = ":" + std::to_string(display);
+  std::string d(":");
+  d.append(std::to_string(display));
   const pid_t xvfb = fork();
   if (xvfb == 0) {
     execlp("Xvfb", "Xvfb", d.c_str(), "-screen", "0", "1440x900x24", "-nolisten", "tcp", static_cast<char*>(nullptr));
