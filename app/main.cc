@@ -4,20 +4,26 @@
 #include <iostream>
 
 #include <CLI/CLI.hpp>
+#include <opencv2/core/utils/logger.hpp>
 
 #include "app/cli_calibrate.h"
+#include "app/cli_record.h"
 #include "app/cli_simulate.h"
 #ifdef MT_WITH_GUI
 #include "app/cli_gui.h"
 #endif
 
 int main(int argc, char** argv) {
+  // OpenCV's warnings (a backend probing, a camera refusing) would bury the
+  // one line our errors promise; its errors still show.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   CLI::App app{"mirrortrack: finger tracking over a glossy display from its mirror reflections, and a depth-camera "
                "hand tracker"};
   app.set_version_flag("--version", "mirrortrack 0.1.0");
   app.require_subcommand(0, 1);
   int exit_code = 0;
   mt::cli::AddCalibrateCommand(app, exit_code);
+  mt::cli::AddRecordCommand(app, exit_code);
   mt::cli::AddSimulateCommand(app, exit_code);
 #ifdef MT_WITH_GUI
   mt::cli::AddGuiCommands(app, exit_code);

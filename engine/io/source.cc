@@ -165,9 +165,12 @@ LiveCameraSource::LiveCameraSource(const std::vector<LiveCameraOptions>& cameras
   start_s_ = Now();
   for (const auto& o : options_) {
     auto h = std::make_unique<VideoCaptureHolder>();
-    const std::string dev = "/dev/video" + std::to_string(o.device);
-    if (!h->cap.open(o.device, cv::CAP_V4L2) && !h->cap.open(o.device))
-      throw InputError(dev, "", "cannot open camera");
+    std::string dev("/dev/video");
+    dev.append(std::to_string(o.device));
+    std::error_code ec;
+    if (!std::filesystem::exists(dev, ec)) throw InputError(dev, "", "no such camera device");
+    if (!h->cap.open(o.device, cv::CAP_V4L2))
+      throw InputError(dev, "", "cannot open camera (in use by another program, or no permission?)");
     h->cap.set(cv::CAP_PROP_FRAME_WIDTH, o.width_px);
     h->cap.set(cv::CAP_PROP_FRAME_HEIGHT, o.height_px);
     h->cap.set(cv::CAP_PROP_FPS, o.fps);

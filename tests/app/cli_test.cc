@@ -218,3 +218,15 @@ TEST(CliSession, BrokenSessionFilesExitTwoNamingFileAndField) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliRecord, ACameraThatDoesNotOpenIsBadInputNamingTheDevice) {
+  const auto dir = mt::testing::TempDir() / "rec";
+  const CmdResult r = Exec("record --devices 97 --out " + dir.string() + " --seconds 1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "mirrortrack: /dev/video97: no such camera device\n");
+  EXPECT_FALSE(std::filesystem::exists(dir / "session.json"));
+}
+
+}  // namespace
