@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include <Eigen/Dense>
@@ -203,6 +204,15 @@ std::vector<cv::Point2d> DistortedSensor(const std::vector<TsaiPoint>& pts, cons
   return d;
 }
 
+// Least-squares solution of M x = b, or nullopt when M is rank deficient
+// (the linear steps' sign that the geometry cannot determine their unknowns).
+std::optional<Eigen::VectorXd> SolveFullRank(const Eigen::MatrixXd& M, const Eigen::VectorXd& b) {
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(M);
+  qr.setThreshold(1e-10);
+  if (qr.rank() < M.cols()) return std::nullopt;
+  return Eigen::VectorXd(qr.solve(b));
+}
+
 // f and Tz from the y equations (Tsai eq. 15), given R, Tx, Ty.
 bool ApproximateFTz(const std::vector<cv::Point3d>& w, const std::vector<cv::Point2d>& d, TsaiCamera* c) {
   const cv::Matx33d R = c->R();
@@ -272,13 +282,12 @@ bool NonCoplanarInit(const std::vector<TsaiPoint>& pts, const std::vector<cv::Po
         -d[i].x * w[i].z;
     b(i) = d[i].x;
   }
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(M);
-  qr.setThreshold(1e-10);
-  if (qr.rank() < 7) {
+  const std::optional<Eigen::VectorXd> solved = SolveFullRank(M, b);
+  if (!solved) {
     *why = "the 3D points are (nearly) coplanar or degenerate: the non-coplanar method needs points off one plane";
     return false;
   }
-  const Eigen::VectorXd U = qr.solve(b);
+  const Eigen::VectorXd& U = *solved;
   const double ty_abs = 1.0 / std::sqrt(U(4) * U(4) + U(5) * U(5) + U(6) * U(6));
   const double ty = ty_abs * TySign(w, d, U, ty_abs, false);
   c->sx = std::sqrt(U(0) * U(0) + U(1) * U(1) + U(2) * U(2)) * ty_abs;
@@ -304,13 +313,12 @@ bool CoplanarInit(const std::vector<TsaiPoint>& pts, const std::vector<cv::Point
     M.row(i) << d[i].y * w[i].x, d[i].y * w[i].y, d[i].y, -d[i].x * w[i].x, -d[i].x * w[i].y;
     b(i) = d[i].x;
   }
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(M);
-  qr.setThreshold(1e-10);
-  if (qr.rank() < 5) {
+  const std::optional<Eigen::VectorXd> solved = SolveFullRank(M, b);
+  if (!solved) {
     *why = "the planar points are degenerate (collinear, or the camera looks along the plane)";
     return false;
   }
-  const Eigen::VectorXd U = qr.solve(b);
+  const Eigen::VectorXd& U = *solved;
   // Tsai eq. (12): Ty^2 from the 2x2 submatrix C of the rotation.
   const double r1 = U(0), r2 = U(1), r4 = U(3), r5 = U(4);
   const double sr = r1 * r1 + r2 * r2 + r4 * r4 + r5 * r5;
