@@ -38,7 +38,6 @@ void FramePump::Loop() {
     cv_.wait(lock, [&] { return stop_ || (requested_ >= 0 && (!ready_ || ready_->index != requested_)); });
     if (stop_) return;
     const int index = requested_;
-    fetching_ = index;
     lock.unlock();
     const auto t0 = std::chrono::steady_clock::now();
     std::optional<FrameSet> set;
@@ -46,7 +45,6 @@ void FramePump::Loop() {
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     lock.lock();
     last_fetch_ms_ = ms;
-    fetching_ = -1;
     if (set) {
       set->index = index;
       ready_ = std::move(set);

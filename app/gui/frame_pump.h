@@ -27,7 +27,7 @@ class FramePump {
   FrameSource* source_;
   std::mutex mu_;
   std::condition_variable cv_;
-  int requested_ = -1, fetching_ = -1;
+  int requested_ = -1;
   std::optional<FrameSet> ready_;
   bool stop_ = false;
   double last_fetch_ms_ = 0;

@@ -443,22 +443,13 @@ int WillsonMinpackStages(const std::vector<TsaiPoint>& pts, const std::vector<cv
 
 // ------------------------------------------------------------------ driver
 
-// Fills the result: the camera in the caller's frame, residuals by forward
+// Fills the result: the camera, residuals by forward
 // projection, suspects, and parameter standard deviations from the
 // objective's Jacobian at the solution, scaled by the residual variance seen.
-void Finish(const std::vector<TsaiPoint>& pts, const std::vector<cv::Point3d>& w, TsaiCamera cam,
-            const cv::Matx33d& plane_R, const cv::Vec3d& plane_o, bool coplanar, const TsaiOptions& o, const Stage& st,
-            TsaiResult* res) {
+void Finish(const std::vector<TsaiPoint>& pts, const std::vector<cv::Point3d>& w, const TsaiCamera& cam,
+            const TsaiOptions& o, const Stage& st, TsaiResult* res) {
   Blocks b(cam);
   std::unique_ptr<ceres::Problem> problem = BuildProblem(pts, w, cam, &b, st);
-  if (coplanar) {  // back from the plane's frame
-    const cv::Matx33d R = cam.R() * plane_R;
-    const cv::Vec3d T = cam.T() - R * plane_o;
-    cam.SetR(R);
-    cam.tx_mm = T[0];
-    cam.ty_mm = T[1];
-    cam.tz_mm = T[2];
-  }
   res->camera = cam;
   double sum2 = 0, sum2_sensor = 0;
   std::vector<double> norms;
@@ -531,8 +522,6 @@ void Finish(const std::vector<TsaiPoint>& pts, const std::vector<cv::Point3d>& w
   res->covariance = scale_cols.cwiseInverse().asDiagonal() * cov_s * scale_cols.cwiseInverse().asDiagonal();
   res->covariance *= 2 * cost / dof;
   const bool have_cov = !singular && crs.num_cols == n_free;
-  // values in the caller's frame (for a plane moved to z = 0, the extrinsic
-  // standard deviations are those of its frame: same sizes, other axes)
   const std::map<std::string, double> value = {
       {"rx_rad", cam.rx_rad}, {"ry_rad", cam.ry_rad}, {"rz_rad", cam.rz_rad}, {"tx_mm", cam.tx_mm},
       {"ty_mm", cam.ty_mm},   {"tz_mm", cam.tz_mm},   {"kappa1", cam.kappa1}, {"f", cam.f},
@@ -673,7 +662,7 @@ TsaiResult Solve(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants,
     TsaiCamera cam = start;
     if (!NonCoplanarInit(pts, world, &cam, &res.reason, true)) return res;
     res.iterations = WillsonMinpackStages(pts, world, &cam, &res.converged);
-    Finish(pts, world, cam, cv::Matx33d::eye(), cv::Vec3d(0, 0, 0), false, o, {all, false, 0}, &res);
+    Finish(pts, world, cam, o, {all, false, 0}, &res);
     return res;
   }
 
@@ -742,7 +731,7 @@ TsaiResult Solve(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants,
     res.reason = "no plausible camera fits the points";
     return res;
   }
-  Finish(pts, world, best, cv::Matx33d::eye(), cv::Vec3d(0, 0, 0), false, o, final_stage, &res);
+  Finish(pts, world, best, o, final_stage, &res);
   // a fit whose typical point is pixels off is not a calibration
   std::vector<double> norms;
   for (const auto& r : res.residuals_px) norms.push_back(std::isfinite(cv::norm(r)) ? cv::norm(r) : 1e9);
