@@ -1,5 +1,6 @@
 // Runs the real executable, as a user or script would.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -20,7 +21,11 @@ struct CmdResult {
 };
 
 CmdResult Exec(const std::string& args) {
-  const std::string err_file = (std::filesystem::temp_directory_path() / "mt_cli_test_err.txt").string();
+  // one file per call: ctest runs several of these test processes at once
+  static int calls = 0;
+  const std::string err_file = (std::filesystem::temp_directory_path() /
+                                ("mt_cli_test_err_" + std::to_string(::getpid()) + "_" + std::to_string(calls++) + ".txt"))
+                                   .string();
   const std::string cmd = std::string(MT_EXE) + " " + args + " 2>" + err_file;
   CmdResult r;
   FILE* p = popen(cmd.c_str(), "r");
@@ -32,6 +37,7 @@ CmdResult Exec(const std::string& args) {
   FILE* e = fopen(err_file.c_str(), "r");
   while (e && (n = fread(buf.data(), 1, buf.size(), e)) > 0) r.err.append(buf.data(), n);
   if (e) fclose(e);
+  std::filesystem::remove(err_file);
   return r;
 }
 
