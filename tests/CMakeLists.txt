@@ -1,7 +1,7 @@
 include(GoogleTest)
 set(MT_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "shared reference data")
 
-mt_add_test(core_test SOURCES engine/core/camera_test.cc engine/core/error_test.cc DEPS mt_core)
+mt_add_test(core_test SOURCES engine/core/camera_test.cc engine/core/error_test.cc engine/core/plane_fit_test.cc DEPS mt_core)
 mt_add_test(io_test
   SOURCES engine/io/box_file_test.cc engine/io/clicks_file_test.cc engine/io/calibration_file_test.cc
           engine/io/csv_test.cc engine/io/session_test.cc engine/io/source_test.cc engine/io/atomic_file_test.cc engine/io/json_cursor_test.cc

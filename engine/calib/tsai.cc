@@ -1,5 +1,7 @@
 #include "engine/calib/tsai.h"
 
+#include "engine/core/plane_fit.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -21,17 +23,6 @@ void TsaiOptions::Check() const {
   if (focal_prior_sigma < 0 || center_prior_sigma_px < 0) throw std::invalid_argument("tsai: prior sigmas must be >= 0");
   if (focal_prior_sigma > 0 && !(focal_prior_px > 0)) throw std::invalid_argument("tsai: focal prior needs a mean");
   if (suspect_px <= 0) throw std::invalid_argument("tsai: suspect_px must be positive");
-}
-
-double PlaneRms(const std::vector<cv::Point3d>& pts) {
-  if (pts.size() < 4) return 0;
-  Eigen::MatrixXd A(pts.size(), 3);
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : pts) mean += Eigen::Vector3d(p.x, p.y, p.z);
-  mean /= static_cast<double>(pts.size());
-  for (size_t i = 0; i < pts.size(); ++i) A.row(i) = Eigen::Vector3d(pts[i].x, pts[i].y, pts[i].z) - mean;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
-  return svd.singularValues()(2) / std::sqrt(static_cast<double>(pts.size()));
 }
 
 namespace {
@@ -572,18 +563,9 @@ bool CoplanarInitOnSubset(const std::vector<TsaiPoint>& pts, const std::vector<i
     sub.push_back(pts[i]);
     world.push_back(pts[i].world);
   }
-  Eigen::MatrixXd A(world.size(), 3);
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : world) mean += Eigen::Vector3d(p.x, p.y, p.z);
-  mean /= static_cast<double>(world.size());
-  for (size_t i = 0; i < world.size(); ++i) A.row(i) = Eigen::Vector3d(world[i].x, world[i].y, world[i].z) - mean;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinV);
-  Eigen::Matrix3d V = svd.matrixV();
-  if (V.determinant() < 0) V.col(2) = -V.col(2);
-  cv::Matx33d plane_R;
-  for (int r = 0; r < 3; ++r)
-    for (int k = 0; k < 3; ++k) plane_R(r, k) = V(k, r);
-  const cv::Vec3d plane_o(mean(0), mean(1), mean(2));
+  const PlaneFit plane = FitPlane(world);
+  const cv::Matx33d& plane_R = plane.plane_from_world;
+  const cv::Vec3d& plane_o = plane.centroid;
   std::vector<cv::Point3d> local;
   for (const auto& p : world) {
     const cv::Vec3d q = plane_R * (cv::Vec3d(p.x, p.y, p.z) - plane_o);
@@ -620,7 +602,7 @@ TsaiResult Solve(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants,
   }
   double extent = 0;
   for (const auto& p : world) extent = std::max(extent, cv::norm(p - world[0]));
-  const bool all_coplanar = PlaneRms(world) < 1e-6 * std::max(1.0, extent);
+  const bool all_coplanar = FitPlane(world).rms_mm < 1e-6 * std::max(1.0, extent);
   const bool coplanar = method == Method::kCoplanar || (method == Method::kAuto && all_coplanar);
   res.coplanar = coplanar;
   const size_t min_points = coplanar ? 5 : 11;
@@ -634,7 +616,7 @@ TsaiResult Solve(const std::vector<TsaiPoint>& pts, const TsaiCamera& constants,
     return res;
   }
   if (method == Method::kCoplanar && !all_coplanar) {
-    res.reason = "the points are not on one plane (plane RMS " + std::to_string(PlaneRms(world)) + " mm)";
+    res.reason = "the points are not on one plane (plane RMS " + std::to_string(FitPlane(world).rms_mm) + " mm)";
     return res;
   }
 

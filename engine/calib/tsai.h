@@ -78,7 +78,4 @@ TsaiResult CalibrateTsaiNonCoplanar(const std::vector<TsaiPoint>& points, const 
 TsaiResult CalibrateTsaiCoplanar(const std::vector<TsaiPoint>& points, const TsaiCamera& constants,
                                  const TsaiOptions& options);
 
-// RMS distance of the points from their best plane (mm).
-double PlaneRms(const std::vector<cv::Point3d>& points);
-
 }  // namespace mt::calib

@@ -2,26 +2,14 @@
 
 #include <cmath>
 
-#include <Eigen/Dense>
+#include "engine/core/plane_fit.h"
 
 #include "engine/io/atomic_file.h"
 #include "engine/io/json_cursor.h"
 
 namespace mt {
 
-bool CalibrationBox::IsCoplanar(double tol_mm) const {
-  const size_t n = points_in_display.size();
-  if (n < 4) return true;
-  Eigen::MatrixXd A(n, 3);
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < n; ++i) mean += Eigen::Vector3d(points_in_display[i].x, points_in_display[i].y, points_in_display[i].z);
-  mean /= static_cast<double>(n);
-  for (size_t i = 0; i < n; ++i)
-    A.row(i) = Eigen::Vector3d(points_in_display[i].x, points_in_display[i].y, points_in_display[i].z) - mean;
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A);
-  // smallest singular value / sqrt(n) is the RMS distance from the best plane
-  return svd.singularValues()(2) / std::sqrt(static_cast<double>(n)) <= tol_mm;
-}
+bool CalibrationBox::IsCoplanar(double tol_mm) const { return FitPlane(points_in_display).rms_mm <= tol_mm; }
 
 CalibrationBox ParseBoxJson(const std::string& text, const std::string& file_name) {
   const nlohmann::json j = JsonCursor::ParseText(text, file_name);
