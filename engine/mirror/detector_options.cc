@@ -1,0 +1,97 @@
+#include "engine/mirror/detector_options.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <opencv2/core.hpp>
+
+#include "engine/core/error.h"
+#include "engine/io/atomic_file.h"
+
+namespace mt::mirror {
+
+namespace {
+using O = DetectorOptions;
+const DetectorOptionInfo kTable[] = {
+    {"background_rate", "1/frame", "How fast the background adapts where nothing moves", &O::background_rate, 0.0, 0.5},
+    {"background_diff_grey", "grey", "A pixel this far from the background is of interest", &O::background_diff_grey, 1, 128},
+    {"frame_diff_grey", "grey", "Frame-to-frame change that marks motion", &O::frame_diff_grey, 1, 128},
+    {"keep_radius_px", "px", "Around last frame's tips the area stays of interest, so a still finger is not lost", &O::keep_radius_px, 0, 200},
+    {"edge_min_grey_per_px", "grey/px", "Weakest horizontal gradient that makes a vertical edge", &O::edge_min_grey_per_px, 1, 255},
+    {"min_edge_length_px", "px", "Shortest vertical edge kept", &O::min_edge_length_px, 4, 200},
+    {"split_residual_px", "px", "A region whose line fit is off by more is split at its kink", &O::split_residual_px, 0.25, 20},
+    {"split_strength_ratio", "ratio", "A region is split where its edge strength steps by this factor (finger above its dimmer reflection)", &O::split_strength_ratio, 1.05, 10},
+    {"join_angle_deg", "deg", "Broken edges join when their directions differ by at most this", &O::join_angle_deg, 0, 45},
+    {"join_distance_px", "px", "... and each end lies this close to the other's line", &O::join_distance_px, 0, 40},
+    {"join_gap_px", "px", "... and their end points are at most this far apart", &O::join_gap_px, 0, 200},
+    {"pair_angle_deg", "deg", "An edge and its reflection lean by opposite angles, equal within this", &O::pair_angle_deg, 0, 45},
+    {"pair_dx_px", "px", "Nearest end points of an edge and its reflection lie this close across the mirror line", &O::pair_dx_px, 0, 80},
+    {"max_hover_mm", "mm", "Highest fingertip above the glass that is tracked", &O::max_hover_mm, 1, 200},
+    {"display_margin_mm", "mm", "A finger's foot on the glass may lie this far outside the display", &O::display_margin_mm, 0, 200},
+    {"roi_pad_px", "px", "High-resolution window margin around each low-resolution pair", &O::roi_pad_px, 0, 200},
+    {"canny_low_grey", "grey", "Canny lower hysteresis threshold", &O::canny_low_grey, 1, 255},
+    {"canny_high_grey", "grey", "Canny upper hysteresis threshold", &O::canny_high_grey, 1, 255},
+    {"max_slope_deg", "deg", "High-resolution lines leaning further from the mirror direction are dropped (horizontal edges)", &O::max_slope_deg, 5, 85},
+    {"min_finger_width_mm", "mm", "Narrowest finger between its two edges", &O::min_finger_width_mm, 1, 100},
+    {"max_finger_width_mm", "mm", "Widest finger between its two edges", &O::max_finger_width_mm, 1, 100},
+    {"min_score", "0..1", "Detections below this confidence are dropped", &O::min_score, 0, 1},
+};
+}  // namespace
+
+std::span<const DetectorOptionInfo> DetectorOptionTable() { return kTable; }
+
+void DetectorOptions::Check() const {
+  for (const auto& info : kTable) {
+    double v = this->*info.field;
+    if (!std::isfinite(v) || v < info.min || v > info.max)
+      throw std::invalid_argument(std::string(info.name) + ": " + std::to_string(v) + " is outside [" +
+                                  std::to_string(info.min) + ", " + std::to_string(info.max) + "]");
+  }
+  if (canny_low_grey > canny_high_grey)
+    throw std::invalid_argument("canny_low_grey: must not exceed canny_high_grey");
+  if (min_finger_width_mm > max_finger_width_mm)
+    throw std::invalid_argument("min_finger_width_mm: must not exceed max_finger_width_mm");
+}
+
+DetectorOptions ReadDetectorSettings(const std::string& path) {
+  cv::FileStorage fs;
+  try {
+    fs.open(path, cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    throw InputError(path, "", std::string("not a settings file: ") + e.err);
+  }
+  if (!fs.isOpened()) throw InputError(path, "", "cannot open");
+  cv::FileNode node = fs["detector"];
+  if (!node.isMap()) throw InputError(path, "detector", "expected a map of settings");
+  DetectorOptions out;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    cv::FileNode item = *it;
+    const DetectorOptionInfo* info = nullptr;
+    for (const auto& i : kTable)
+      if (item.name() == i.name) info = &i;
+    if (!info) throw InputError(path, "detector." + item.name(), "unknown setting");
+    if (!item.isReal() && !item.isInt()) throw InputError(path, "detector." + item.name(), "expected a number");
+    double v = item.real();
+    if (!std::isfinite(v) || v < info->min || v > info->max)
+      throw InputError(path, "detector." + item.name(),
+                       "must lie in [" + cv::format("%g", info->min) + ", " + cv::format("%g", info->max) + "]");
+    out.*(info->field) = v;
+  }
+  try {
+    out.Check();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path, "detector", e.what());
+  }
+  return out;
+}
+
+void WriteDetectorSettings(const std::string& path, const DetectorOptions& options) {
+  options.Check();
+  cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+  fs.startWriteStruct("detector", cv::FileNode::MAP);
+  for (const auto& info : kTable) fs << info.name << options.*info.field;
+  fs.endWriteStruct();
+  WriteFileAtomic(path, fs.releaseAndGetString());
+}
+
+}  // namespace mt::mirror

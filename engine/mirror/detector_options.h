@@ -1,0 +1,63 @@
+#pragma once
+// Every threshold of the per-camera 2D finger pipeline (engine/mirror), with
+// its physical meaning, default and range. The GUI's sliders and the settings
+// file are generated from DetectorOptionTable(); nothing lists the fields a
+// second time.
+//
+// Pixel thresholds are in full-resolution pixels of a 640x480 camera; the
+// low-resolution stages divide them by the downscale factor.
+
+#include <span>
+#include <string>
+
+namespace mt::mirror {
+
+struct DetectorOptions {
+  // --- low resolution: interest areas (frame differencing) ---
+  double background_rate = 0.03;       // per frame: how fast the background adapts where nothing moves
+  double background_diff_grey = 18;    // grey levels a pixel must differ from the background
+  double frame_diff_grey = 10;         // grey levels of frame-to-frame change that mark motion
+  double keep_radius_px = 48;          // around last frame's tips the area stays of interest (still fingers)
+  // --- low resolution: vertical edges, regions, lines ---
+  double edge_min_grey_per_px = 4;     // minimum horizontal gradient |dI/dx| of a vertical edge
+  double min_edge_length_px = 12;      // shortest edge kept (vertical extent)
+  double split_residual_px = 2.0;      // a region whose line fit is off by more is split at its kink
+  double split_strength_ratio = 1.5;   // or where the edge strength steps by this factor (finger vs reflection)
+  double join_angle_deg = 8;           // broken edges join when their directions agree this well
+  double join_distance_px = 4;         // ... their point-line distance is at most this
+  double join_gap_px = 24;             // ... and their end points are at most this far apart
+  // --- low resolution: reflection pairing ---
+  double pair_angle_deg = 12;          // |angle(finger) + angle(reflection)| from the mirror direction
+  double pair_dx_px = 10;              // nearest end points at most this far apart across the mirror line
+  double max_hover_mm = 40;            // highest fingertip above the glass that is tracked
+  double display_margin_mm = 15;       // a pair's foot may lie this far outside the display
+  // --- high resolution, inside the interest regions ---
+  double roi_pad_px = 24;              // high-resolution window around each low-resolution pair
+  double canny_low_grey = 6;           // Canny hysteresis thresholds (Sobel 3x3 magnitude / 4)
+  double canny_high_grey = 14;
+  double max_slope_deg = 50;           // lines further than this from the mirror direction are dropped
+  double min_finger_width_mm = 8;      // a finger's width between its two edges
+  double max_finger_width_mm = 26;
+  double min_score = 0.35;             // detections below this confidence are dropped
+
+  // Throws std::invalid_argument naming the first field out of its range.
+  void Check() const;
+};
+
+struct DetectorOptionInfo {
+  const char* name;      // as in the settings file and the GUI
+  const char* unit;
+  const char* meaning;   // the GUI's tooltip
+  double DetectorOptions::*field;
+  double min, max;
+};
+
+std::span<const DetectorOptionInfo> DetectorOptionTable();
+
+// Settings file (OpenCV FileStorage YAML, a map "detector" of name: value).
+// Unknown names and out-of-range values throw mt::InputError naming the field;
+// missing names keep their defaults.
+DetectorOptions ReadDetectorSettings(const std::string& path);
+void WriteDetectorSettings(const std::string& path, const DetectorOptions& options);
+
+}  // namespace mt::mirror

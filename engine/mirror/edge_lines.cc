@@ -1,0 +1,187 @@
+#include "engine/mirror/edge_lines.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace mt::mirror {
+
+double EdgeLine::AngleDeg() const { return std::atan(m) * 180.0 / CV_PI; }
+
+void EdgeLine::Refit() {
+  double den = n * syy - sy * sy;
+  if (n < 2 || std::abs(den) < 1e-12) {
+    m = 0;
+    b = n > 0 ? sx / n : 0;
+  } else {
+    m = (n * sxy - sy * sx) / den;
+    b = (sx - m * sy) / n;
+  }
+  // sum (x - m y - b)^2 expanded over the sums.
+  double sse = sxx + m * m * syy + n * b * b - 2 * m * sxy - 2 * b * sx + 2 * m * b * sy;
+  rms_px = n > 0 ? std::sqrt(std::max(0.0, sse) / n) : 0;
+  support = static_cast<int>(n);
+}
+
+std::vector<EdgeChain> GrowVerticalRegions(const cv::Mat& sign, const cv::Mat& strength, int min_rows) {
+  CV_Assert(sign.type() == CV_8S && strength.type() == CV_16S && sign.size() == strength.size());
+  const int w = sign.cols, h = sign.rows;
+  std::vector<EdgeChain> chains;
+  // prev[x]: chain whose last pixel is (x, y-1); cur[x] likewise for row y.
+  std::vector<int> prev(w + 2, -1), cur(w + 2, -1);
+  std::vector<int> extended_row;  // per chain: last row it was extended in
+  std::vector<EdgeChain> out;
+  for (int y = 0; y < h; ++y) {
+    const int8_t* s = sign.ptr<int8_t>(y);
+    const int16_t* g = strength.ptr<int16_t>(y);
+    std::fill(cur.begin(), cur.end(), -1);
+    for (int x = 0; x < w; ++x) {
+      if (!s[x]) continue;
+      // A run of three or more edge pixels along a row is a horizontal edge
+      // crossing: skip it so a vertical edge is not led astray (joining
+      // bridges the one-row break).
+      int run_end = x;
+      while (run_end + 1 < w && s[run_end + 1]) ++run_end;
+      if (run_end - x >= 2) {
+        x = run_end;
+        continue;
+      }
+      for (int px = x; px <= run_end; ++px) {
+        // Of the regions ending next to this pixel, continue the one whose
+        // own direction points here.
+        int chosen = -1;
+        double best = 1.6;
+        for (int dx = -1; dx <= 1; ++dx) {
+          int c = prev[px + dx + 1];
+          if (c < 0 || chains[c].sign != s[px] || extended_row[c] == y) continue;
+          const EdgeChain& ch = chains[c];
+          int n = static_cast<int>(ch.xs.size());
+          double slope = n >= 4 ? (ch.xs[n - 1] - ch.xs[n - 4]) / 3.0 : 0.0;
+          double miss = std::abs(px - (ch.xs[n - 1] + slope));
+          if (miss < best) best = miss, chosen = c;
+        }
+        if (chosen < 0) {
+          chosen = static_cast<int>(chains.size());
+          chains.push_back(EdgeChain{s[px], y, {}, {}});
+          extended_row.push_back(-1);
+        }
+        chains[chosen].xs.push_back(px);
+        chains[chosen].strengths.push_back(std::abs(g[px]));
+        extended_row[chosen] = y;
+        cur[px + 1] = chosen;
+      }
+      x = run_end;
+    }
+    std::swap(prev, cur);
+  }
+  for (auto& c : chains)
+    if (static_cast<int>(c.xs.size()) >= min_rows) out.push_back(std::move(c));
+  return out;
+}
+
+namespace {
+
+EdgeLine LineOf(const EdgeChain& c, int i0, int i1) {
+  EdgeLine l;
+  l.sign = c.sign;
+  double strength = 0;
+  for (int i = i0; i < i1; ++i) {
+    double y = c.y0 + i, x = c.xs[i];
+    l.n += 1;
+    l.sy += y;
+    l.syy += y * y;
+    l.sx += x;
+    l.sxy += x * y;
+    l.sxx += x * x;
+    strength += c.strengths[i];
+  }
+  l.y0 = c.y0 + i0;
+  l.y1 = c.y0 + i1 - 1;
+  l.strength = strength / std::max(1, i1 - i0);
+  l.Refit();
+  return l;
+}
+
+void SplitAtKinks(const EdgeChain& c, int i0, int i1, const LineFitOptions& o, std::vector<EdgeLine>& out) {
+  EdgeLine l = LineOf(c, i0, i1);
+  double worst = 0;
+  for (int i = i0; i < i1; ++i) worst = std::max(worst, std::abs(c.xs[i] - l.X(c.y0 + i)));
+  if (worst <= o.split_residual_px || i1 - i0 < 2 * o.min_rows) {
+    out.push_back(l);
+    return;
+  }
+  // Split where the region is farthest from its chord.
+  double x0 = c.xs[i0], x1 = c.xs[i1 - 1], n = i1 - 1 - i0;
+  int best = i0 + (i1 - i0) / 2;
+  double best_d = -1;
+  for (int i = i0 + o.min_rows; i <= i1 - o.min_rows; ++i) {
+    double d = std::abs(c.xs[i] - (x0 + (x1 - x0) * (i - i0) / n));
+    if (d > best_d) best_d = d, best = i;
+  }
+  SplitAtKinks(c, i0, best, o, out);
+  SplitAtKinks(c, best, i1, o, out);
+}
+
+// The row where a region's strength steps the most, or -1.
+int StrengthStep(const EdgeChain& c, int i0, int i1, const LineFitOptions& o) {
+  const int win = std::max(2, o.min_rows / 2);
+  int best = -1;
+  double best_ratio = o.split_strength_ratio;
+  for (int i = i0 + std::max(win, o.min_rows); i <= i1 - std::max(win, o.min_rows); ++i) {
+    double a = 0, b = 0;
+    for (int k = 1; k <= win; ++k) a += c.strengths[i - k], b += c.strengths[i + k - 1];
+    double r = std::max(a, b) / std::max(1.0, std::min(a, b));
+    if (r > best_ratio) best_ratio = r, best = i;
+  }
+  return best;
+}
+
+}  // namespace
+
+std::vector<EdgeLine> FitLines(const std::vector<EdgeChain>& chains, const LineFitOptions& o) {
+  std::vector<EdgeLine> out;
+  for (const auto& c : chains) {
+    int n = static_cast<int>(c.xs.size());
+    if (n < o.min_rows) continue;
+    int step = StrengthStep(c, 0, n, o);
+    if (step > 0) {
+      SplitAtKinks(c, 0, step, o, out);
+      SplitAtKinks(c, step, n, o, out);
+    } else {
+      SplitAtKinks(c, 0, n, o, out);
+    }
+  }
+  return out;
+}
+
+std::vector<EdgeLine> JoinBrokenLines(std::vector<EdgeLine> lines, const JoinOptions& o) {
+  std::sort(lines.begin(), lines.end(), [](const EdgeLine& a, const EdgeLine& b) { return a.y0 < b.y0; });
+  bool joined = true;
+  while (joined) {
+    joined = false;
+    for (size_t i = 0; i < lines.size() && !joined; ++i) {
+      for (size_t j = 0; j < lines.size() && !joined; ++j) {
+        if (i == j) continue;
+        EdgeLine& a = lines[i];  // upper
+        const EdgeLine& b = lines[j];
+        if (a.sign != b.sign) continue;
+        double gap = b.y0 - a.y1;
+        if (gap < 0 || gap > o.gap_px) continue;
+        if (std::abs(a.AngleDeg() - b.AngleDeg()) > o.angle_deg) continue;
+        if (std::abs(a.X(b.y0) - b.X(b.y0)) > o.distance_px || std::abs(b.X(a.y1) - a.X(a.y1)) > o.distance_px)
+          continue;
+        double ratio = std::max(a.strength, b.strength) / std::max(1e-9, std::min(a.strength, b.strength));
+        if (ratio > o.strength_ratio) continue;
+        double total = a.n + b.n;
+        a.strength = (a.strength * a.n + b.strength * b.n) / total;
+        a.n += b.n, a.sy += b.sy, a.syy += b.syy, a.sx += b.sx, a.sxy += b.sxy, a.sxx += b.sxx;
+        a.y1 = b.y1;
+        a.Refit();
+        lines.erase(lines.begin() + static_cast<long>(j));
+        joined = true;
+      }
+    }
+  }
+  return lines;
+}
+
+}  // namespace mt::mirror
