@@ -25,3 +25,8 @@ mt_add_library(mt_calib
 mt_add_library(mt_stereo
   SOURCES stereo/triangulate.cc
   DEPS mt_core)
+
+mt_add_library(mt_mirror
+  SOURCES mirror/detector_options.cc mirror/edge_lines.cc mirror/mirror_geometry.cc
+          mirror/reflection_pairs.cc mirror/detector.cc mirror/detection_score.cc
+  DEPS mt_io opencv_imgproc)

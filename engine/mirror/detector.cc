@@ -1,0 +1,450 @@
+#include "engine/mirror/detector.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace mt::mirror {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Sobel 3x3 answers a step of d grey levels with 4 d.
+constexpr double kSobelPerGrey = 4.0;
+
+// A line in low-resolution coordinates in full-resolution ones.
+EdgeLine Scaled(EdgeLine l, double f) {
+  double o = (f - 1) * 0.5;
+  l.b = l.b * f + o - l.m * o;
+  l.y0 = l.y0 * f + o;
+  l.y1 = l.y1 * f + o;
+  l.n = 0;  // the sums no longer apply
+  return l;
+}
+
+EdgeLine Shifted(EdgeLine l, double ox, double oy) {
+  // x' = x + ox, y' = y + oy; keep the sums consistent for later refits.
+  double n = l.n;
+  l.sxx += 2 * ox * l.sx + n * ox * ox;
+  l.sxy += ox * l.sy + oy * l.sx + n * ox * oy;
+  l.syy += 2 * oy * l.sy + n * oy * oy;
+  l.sx += n * ox;
+  l.sy += n * oy;
+  l.b = l.b + ox - l.m * oy;
+  l.y0 += oy;
+  l.y1 += oy;
+  return l;
+}
+
+// Signed, thinned vertical edges: |dI/dx| above the threshold and a maximum
+// along its row, inside the mask (if any).
+void VerticalEdges(const cv::Mat& gx, const cv::Mat& mask, double threshold, cv::Mat& sign, cv::Mat& strength) {
+  sign.create(gx.size(), CV_8S);
+  sign.setTo(0);
+  strength = cv::abs(gx);
+  const int w = gx.cols;
+  for (int y = 0; y < gx.rows; ++y) {
+    const int16_t* g = strength.ptr<int16_t>(y);
+    const int16_t* s = gx.ptr<int16_t>(y);
+    const uint8_t* m = mask.empty() ? nullptr : mask.ptr<uint8_t>(y);
+    int8_t* out = sign.ptr<int8_t>(y);
+    for (int x = 1; x + 1 < w; ++x) {
+      if (g[x] < threshold || (m && !m[x])) continue;
+      if (g[x] < g[x - 1] || g[x] <= g[x + 1]) continue;
+      out[x] = 1;  // unsigned: the background behind a finger changes brightness along it
+      (void)s;
+    }
+  }
+}
+
+}  // namespace
+
+cv::Mat DownscaleGrey(const cv::Mat& image, int factor) {
+  // Grey first: OpenCV's area resize of 8-bit grey by an integer factor has a
+  // vectorised path; of BGR it measured six times slower (detector_bench).
+  // A hand-written mean of each block's central 2x2 was no faster here and,
+  // less smoothed, tripled the low-resolution edges and windows.
+  cv::Mat grey, small;
+  if (image.channels() == 3)
+    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  else
+    grey = image.clone();
+  if (factor == 1) return grey;
+  cv::resize(grey, small, cv::Size(image.cols / factor, image.rows / factor), 0, 0, cv::INTER_AREA);
+  return small;
+}
+
+CameraDetector::CameraDetector(DetectorOptions options, std::optional<MirrorGeometry> geometry, int factor)
+    : options_(options), geometry_(std::move(geometry)), factor_(factor) {
+  options_.Check();
+  CV_Assert(factor_ >= 1);
+}
+
+void CameraDetector::SetOptions(const DetectorOptions& options) {
+  options.Check();
+  options_ = options;
+}
+
+void CameraDetector::Reset() {
+  state_ = State{};
+  before_last_ = State{};
+}
+
+const DetectorStages& CameraDetector::Process(const cv::Mat& image) {
+  before_last_.background = state_.background.empty() ? cv::Mat() : state_.background.clone();
+  before_last_.previous = state_.previous.empty() ? cv::Mat() : state_.previous.clone();
+  before_last_.last_tips_px = state_.last_tips_px;
+  return Run(image, state_);
+}
+
+const DetectorStages& CameraDetector::Rerun(const cv::Mat& image, const DetectorOptions& options) {
+  SetOptions(options);
+  State s;
+  s.background = before_last_.background.empty() ? cv::Mat() : before_last_.background.clone();
+  s.previous = before_last_.previous.empty() ? cv::Mat() : before_last_.previous.clone();
+  s.last_tips_px = before_last_.last_tips_px;
+  Run(image, s);
+  return stages_;
+}
+
+const DetectorStages& CameraDetector::Run(const cv::Mat& image, State& state) {
+  CV_Assert(!image.empty() && image.depth() == CV_8U);
+  const auto t_start = Clock::now();
+  DetectorStages& st = stages_;
+  st = DetectorStages{};
+  st.factor = factor_;
+  auto t = Clock::now();
+  st.low_grey = DownscaleGrey(image, factor_);
+  st.stage_ms[static_cast<int>(Stage::kLowRes)] = MsSince(t);
+  t = Clock::now();
+  Interest(state);
+  st.stage_ms[static_cast<int>(Stage::kInterest)] = MsSince(t);
+  LowResLines();
+  t = Clock::now();
+  HighRes(image);
+  st.stage_ms[static_cast<int>(Stage::kHighRes)] = MsSince(t);
+  state.last_tips_px.clear();
+  for (const auto& d : st.detections) state.last_tips_px.push_back(d.tip_px);
+  st.total_ms = MsSince(t_start);
+  return st;
+}
+
+void CameraDetector::Interest(State& state) {
+  DetectorStages& st = stages_;
+  const cv::Mat& grey = st.low_grey;
+  if (state.background.empty() || state.background.size() != grey.size()) {
+    // No history yet: everything is of interest once.
+    grey.convertTo(state.background, CV_32F);
+    state.previous = grey.clone();
+    st.interest = cv::Mat(grey.size(), CV_8U, cv::Scalar(255));
+    st.first_frame = true;
+    return;
+  }
+  // Exposure changes scale the whole image: compare after matching the means.
+  double mean_now = cv::mean(grey)[0];
+  double gain_bg = std::clamp(mean_now / std::max(1.0, cv::mean(state.background)[0]), 0.5, 2.0);
+  double gain_prev = std::clamp(mean_now / std::max(1.0, cv::mean(state.previous)[0]), 0.5, 2.0);
+  cv::Mat grey_f, diff_bg, diff_prev, prev_f;
+  grey.convertTo(grey_f, CV_32F);
+  cv::absdiff(grey_f, state.background * gain_bg, diff_bg);
+  state.previous.convertTo(prev_f, CV_32F, gain_prev);
+  cv::absdiff(grey_f, prev_f, diff_prev);
+  cv::Mat moving = diff_prev > options_.frame_diff_grey;
+  cv::Mat interest = (diff_bg > options_.background_diff_grey) | moving;
+  // Keep where a finger was found last frame: a finger resting on the glass
+  // stops changing but must not vanish.
+  const double keep_r = options_.keep_radius_px / factor_;
+  for (const auto& p : state.last_tips_px) {
+    cv::Point c(cvRound((p.x - (factor_ - 1) * 0.5) / factor_), cvRound((p.y - (factor_ - 1) * 0.5) / factor_));
+    cv::circle(interest, c, std::max(1, cvRound(keep_r)), cv::Scalar(255), cv::FILLED);
+  }
+  cv::dilate(interest, st.interest, cv::Mat(), cv::Point(-1, -1), 2);
+  // Slowly adapting background: fast where nothing is of interest, ten
+  // times slower where something is (a hand leaving fades out, a hand
+  // staying is not absorbed at once).
+  cv::Mat rate(grey.size(), CV_32F, cv::Scalar(options_.background_rate));
+  rate.setTo(options_.background_rate * 0.1, st.interest);
+  cv::Mat delta = grey_f - state.background;
+  state.background += delta.mul(rate);
+  state.previous = grey.clone();
+}
+
+void CameraDetector::LowResLines() {
+  DetectorStages& st = stages_;
+  const double f = factor_;
+  auto t = Clock::now();
+  cv::Mat gx, strength;
+  cv::Sobel(st.low_grey, gx, CV_16S, 1, 0, 3);
+  VerticalEdges(gx, st.interest, options_.edge_min_grey_per_px * kSobelPerGrey, st.low_edges, strength);
+  st.stage_ms[static_cast<int>(Stage::kEdges)] = MsSince(t);
+
+  t = Clock::now();
+  const int min_rows = std::max(3, cvRound(options_.min_edge_length_px / f));
+  st.low_regions = GrowVerticalRegions(st.low_edges, strength, min_rows);
+  LineFitOptions lo;
+  lo.min_rows = min_rows;
+  lo.split_residual_px = std::max(0.75, options_.split_residual_px / f);
+  lo.split_strength_ratio = options_.split_strength_ratio;
+  st.low_lines = FitLines(st.low_regions, lo);
+  JoinOptions jo;
+  jo.angle_deg = options_.join_angle_deg;
+  jo.distance_px = std::max(1.0, options_.join_distance_px / f);
+  jo.gap_px = options_.join_gap_px / f;
+  jo.strength_ratio = options_.split_strength_ratio;
+  st.low_joined = JoinBrokenLines(st.low_lines, jo);
+  for (auto& l : st.low_joined) {
+    auto outside = [&](double y) {
+      int r = cvRound(y), c = cvRound(l.X(y));
+      return r < 0 || r >= st.interest.rows || c < 0 || c >= st.interest.cols || !st.interest.at<uint8_t>(r, c);
+    };
+    l.open_top = outside(l.y0 - 1);
+    l.open_bottom = outside(l.y1 + 1);
+  }
+  st.stage_ms[static_cast<int>(Stage::kLines)] = MsSince(t);
+
+  t = Clock::now();
+  PairOptions po;
+  po.angle_deg = options_.pair_angle_deg * 1.5;  // low resolution angles are coarse
+  po.dx_px = std::max(options_.pair_dx_px, 1.5 * f);
+  po.max_height_mm = options_.max_hover_mm + options_.max_finger_width_mm;
+  po.display_margin_mm = options_.display_margin_mm;
+  LineFrame frame{f, {(f - 1) * 0.5, (f - 1) * 0.5}};
+  st.low_pairs = PairReflections(st.low_joined, geometry_ ? &*geometry_ : nullptr, frame, po);
+  st.stage_ms[static_cast<int>(Stage::kPairs)] = MsSince(t);
+
+  // Fingers: two paired edges, parallel-ish, a finger's width apart, ending
+  // at about the same place. Each gets a high-resolution window.
+  struct Candidate {
+    int a, b;
+    double cost;
+  };
+  std::vector<Candidate> candidates;
+  const MirrorGeometry* geometry = geometry_ ? &*geometry_ : nullptr;
+  const int np = static_cast<int>(st.low_pairs.size());
+  for (int i = 0; i < np; ++i) {
+    for (int j = i + 1; j < np; ++j) {
+      const ReflectionPair& p = st.low_pairs[i];
+      const ReflectionPair& q = st.low_pairs[j];
+      const EdgeLine& fp = st.low_joined[p.finger];
+      const EdgeLine& fq = st.low_joined[q.finger];
+      double y = std::max(fp.y1, fq.y1);
+      double width_px = std::abs(fp.X(y) - fq.X(y)) * f;
+      double angle = std::abs(fp.AngleDeg() - fq.AngleDeg());
+      if (angle > 2 * options_.pair_angle_deg) continue;
+      double px_per_mm = (geometry && p.mirror) ? geometry->PxPerMm(p.mirror->point_in_display) : 1.0;
+      double width_mm = width_px / std::max(1e-9, px_per_mm);
+      if (width_mm < options_.min_finger_width_mm || width_mm > options_.max_finger_width_mm) continue;
+      if (std::abs(fp.y1 - fq.y1) * f > 0.75 * width_px + 2 * f) continue;
+      double mid = 0.5 * (options_.min_finger_width_mm + options_.max_finger_width_mm);
+      candidates.push_back({i, j, angle / (2 * options_.pair_angle_deg) + std::abs(width_mm - mid) / mid +
+                                      0.5 * (p.cost + q.cost)});
+    }
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.cost < b.cost; });
+  std::vector<char> used(np, 0);
+  const double pad = options_.roi_pad_px;
+  cv::Rect bounds(0, 0, st.low_grey.cols * factor_, st.low_grey.rows * factor_);
+  auto add_window = [&](LowResFinger finger, double reflection_top) {
+    double y_end = std::max(finger.left.y1, finger.right.y1);
+    double up = std::min(3 * pad, y_end - std::min(finger.left.y0, finger.right.y0));
+    double x0 = std::min({finger.left.X(y_end - up), finger.left.X(y_end), finger.left.X(reflection_top)});
+    double x1 = std::max({finger.right.X(y_end - up), finger.right.X(y_end), finger.right.X(reflection_top)});
+    cv::Rect r(cv::Point(cvFloor(x0 - pad), cvFloor(y_end - up - pad)),
+               cv::Point(cvCeil(x1 + pad), cvCeil(reflection_top + pad)));
+    finger.roi = r & bounds;
+    if (finger.roi.area() > 0) st.low_fingers.push_back(finger);
+  };
+  for (const auto& c : candidates) {
+    if (used[c.a] || used[c.b]) continue;
+    used[c.a] = used[c.b] = 1;
+    LowResFinger finger;
+    finger.left_pair = c.a;
+    finger.right_pair = c.b;
+    const ReflectionPair& pa = st.low_pairs[c.a];
+    const ReflectionPair& pb = st.low_pairs[c.b];
+    finger.left = Scaled(st.low_joined[pa.finger], f);
+    finger.right = Scaled(st.low_joined[pb.finger], f);
+    double y_end = std::max(finger.left.y1, finger.right.y1);
+    if (finger.left.X(y_end) > finger.right.X(y_end)) {
+      std::swap(finger.left, finger.right);
+      std::swap(finger.left_pair, finger.right_pair);
+    }
+    finger.width_px = finger.right.X(y_end) - finger.left.X(y_end);
+    add_window(finger, std::max(pa.reflection_end_px.y, pb.reflection_end_px.y));
+  }
+  // A finger whose other edge is lost against the background: one paired
+  // edge, the finger of typical width on either side of it; the
+  // high-resolution pass keeps the side where it finds the rounded end.
+  const double typical_mm = 0.5 * (options_.min_finger_width_mm + options_.max_finger_width_mm);
+  for (int i = 0; i < np; ++i) {
+    if (used[i]) continue;
+    const ReflectionPair& p = st.low_pairs[i];
+    double px_per_mm = (geometry && p.mirror) ? geometry->PxPerMm(p.mirror->point_in_display) : 0.0;
+    if (px_per_mm <= 0) continue;
+    EdgeLine edge = Scaled(st.low_joined[p.finger], f);
+    for (int side = -1; side <= 1; side += 2) {
+      LowResFinger finger;
+      finger.width_px = typical_mm * px_per_mm;
+      finger.left_pair = finger.right_pair = i;
+      finger.left = finger.right = edge;
+      (side < 0 ? finger.left : finger.right).b += side * finger.width_px;
+      finger.single_edge = true;
+      add_window(finger, p.reflection_end_px.y);
+    }
+  }
+}
+
+void CameraDetector::HighRes(const cv::Mat& image) {
+  DetectorStages& st = stages_;
+  const MirrorGeometry* geometry = geometry_ ? &*geometry_ : nullptr;
+  LineFitOptions lo;
+  lo.min_rows = std::max(4, cvRound(options_.min_edge_length_px * 0.5));
+  lo.split_residual_px = std::max(0.5, options_.split_residual_px * 0.5);
+  // At full resolution the finger's rounded end already breaks its edge from
+  // the reflection's; shading along a finger must not split it.
+  lo.split_strength_ratio = 1e9;
+  JoinOptions jo;
+  jo.angle_deg = options_.join_angle_deg;
+  jo.distance_px = options_.join_distance_px;
+  jo.gap_px = options_.join_gap_px;
+  jo.strength_ratio = 1e9;
+
+  for (const LowResFinger& finger : st.low_fingers) {
+    const cv::Rect& roi = finger.roi;
+    cv::Mat grey, dx, dy, edges;
+    if (image.channels() == 3)
+      cv::cvtColor(image(roi), grey, cv::COLOR_BGR2GRAY);
+    else
+      grey = image(roi);
+    cv::Sobel(grey, dx, CV_16S, 1, 0, 3);
+    cv::Sobel(grey, dy, CV_16S, 0, 1, 3);
+    cv::Canny(dx, dy, edges, options_.canny_low_grey * kSobelPerGrey, options_.canny_high_grey * kSobelPerGrey);
+    cv::Mat sign(edges.size(), CV_8S, cv::Scalar(0));
+    sign.setTo(1, edges);  // unsigned: the background behind a finger changes brightness along it
+    cv::Mat strength = cv::abs(dx);
+    auto lines = JoinBrokenLines(FitLines(GrowVerticalRegions(sign, strength, lo.min_rows), lo), jo);
+    // Refine each of the finger's two edges with the best matching
+    // full-resolution line (near it at its end, same direction).
+    EdgeLine left = finger.left, right = finger.right;
+    double best_l = 1e9, best_r = 1e9;
+    for (auto& l : lines) {
+      l.open_top = l.y0 <= 1;
+      l.open_bottom = l.y1 >= roi.height - 2;
+      EdgeLine s = Shifted(l, roi.x, roi.y);
+      double md = geometry ? geometry->MirrorDirectionDegFast(s.Bottom()) : 0.0;
+      if (std::abs(s.AngleDeg() - md) > options_.max_slope_deg) continue;  // horizontal edges: noise
+      st.high_lines.push_back(s);
+      if (s.y1 - s.y0 < lo.min_rows) continue;
+      for (int side = 0; side < 2; ++side) {
+        if (finger.single_edge) continue;
+        const EdgeLine& coarse = side == 0 ? finger.left : finger.right;
+        double y = std::min(s.y1, coarse.y1);
+        double off = std::abs(s.X(y) - coarse.X(y));
+        double ang = std::abs(s.AngleDeg() - coarse.AngleDeg());
+        if (off > 1.5 * st.factor + 2 || ang > 2 * options_.join_angle_deg) continue;
+        double cost = off + 0.2 * ang - 0.02 * (s.y1 - s.y0);
+        if (side == 0 && cost < best_l) best_l = cost, left = s;
+        if (side == 1 && cost < best_r) best_r = cost, right = s;
+      }
+    }
+    st.roi_canny.push_back(edges);
+    st.rois.push_back(roi);
+
+    double y_end = std::max(left.y1, right.y1);
+    double x_l = left.X(y_end), x_r = right.X(y_end);
+    double width_px = x_r - x_l;
+    if (width_px < 3) continue;
+    int y_from = cvFloor(std::min(left.y1, right.y1) - 0.25 * width_px) - roi.y;
+    int y_to = roi.height - 1;
+    y_from = std::clamp(y_from, 0, edges.rows - 1);
+    // Lowest point of the finger's silhouette: per column between the two
+    // edges, the first edge pixel below the finger body, refined to sub-pixel
+    // on |dI/dy|.
+    std::vector<cv::Point2d> bottom;
+    int c0 = cvCeil(x_l + 1) - roi.x, c1 = cvFloor(x_r - 1) - roi.x;
+    int columns = 0;
+    for (int c = std::max(0, c0); c <= std::min(edges.cols - 1, c1); ++c) {
+      ++columns;
+      for (int r = y_from; r <= y_to; ++r) {
+        if (!edges.at<uint8_t>(r, c)) continue;
+        double v = r;
+        if (r > 0 && r + 1 < dy.rows) {
+          double g0 = std::abs(dy.at<int16_t>(r - 1, c)), g1 = std::abs(dy.at<int16_t>(r, c)),
+                 g2 = std::abs(dy.at<int16_t>(r + 1, c));
+          double den = g0 - 2 * g1 + g2;
+          if (den < 0) v = r + std::clamp(0.5 * (g0 - g2) / den, -0.5, 0.5);
+        }
+        bottom.push_back({c + roi.x + 0.0, v + roi.y});
+        break;
+      }
+    }
+    if (bottom.size() < 3) continue;
+    auto lowest = std::max_element(bottom.begin(), bottom.end(),
+                                   [](const cv::Point2d& a, const cv::Point2d& b) { return a.y < b.y; });
+    cv::Point2d tip = *lowest;
+    // Parabola through the columns around the lowest one.
+    double half = std::max(2.0, width_px * 0.25);
+    cv::Mat A, B;
+    for (const auto& p : bottom) {
+      if (std::abs(p.x - lowest->x) > half) continue;
+      double u = p.x - lowest->x;
+      A.push_back(cv::Mat(cv::Matx13d(u * u, u, 1.0)));
+      B.push_back(p.y);
+    }
+    bool convex = false;
+    if (A.rows >= 4) {
+      cv::Mat coef;
+      if (cv::solve(A.reshape(1, A.rows), B, coef, cv::DECOMP_SVD)) {
+        double a = coef.at<double>(0), b = coef.at<double>(1), c = coef.at<double>(2);
+        if (a < -1e-4) {
+          convex = true;
+          double u = std::clamp(-b / (2 * a), -half, half);
+          tip = {lowest->x + u, c + b * u + a * u * u};
+        }
+      }
+    }
+    // With one edge only, the rounded end is the evidence the finger is there.
+    if (finger.single_edge && (!convex || std::abs(tip.x - lowest->x) >= half)) continue;
+    // The tip point closest to the glass lies r (1 - cos(depression)) above
+    // the silhouette's lowest point (the finger's rounded end seen from above).
+    if (geometry) {
+      double md = geometry->MirrorDirectionDegFast(tip);
+      double dep = geometry->DepressionRadFast(tip);
+      double lift = 0.5 * width_px * (1 - std::cos(dep));
+      tip -= lift * cv::Point2d(std::sin(md * CV_PI / 180), std::cos(md * CV_PI / 180));
+    }
+    Detection d;
+    d.tip_px = tip;
+    double m = 0.5 * (left.m + right.m);
+    d.yaw_deg = std::atan2(1.0, m) * 180.0 / CV_PI;
+    d.width_px = width_px;
+    double found = columns > 0 ? static_cast<double>(bottom.size()) / columns : 0.0;
+    const ReflectionPair& pa = st.low_pairs[finger.left_pair];
+    const ReflectionPair& pb = st.low_pairs[finger.right_pair];
+    d.score = std::clamp(1.0 - 0.2 * (pa.cost + pb.cost) - 0.4 * (1.0 - found) - (finger.single_edge ? 0.2 : 0.0),
+                         0.0, 1.0);
+    d.left_pair = finger.left_pair;
+    d.right_pair = finger.right_pair;
+    if (d.score < options_.min_score) continue;
+    st.detections.push_back(d);
+  }
+  // One detection per fingertip: windows overlap (and a single edge is tried
+  // on both sides), so keep the best within half a finger's width.
+  std::sort(st.detections.begin(), st.detections.end(),
+            [](const Detection& a, const Detection& b) { return a.score > b.score; });
+  std::vector<Detection> kept;
+  for (const auto& d : st.detections) {
+    bool near = false;
+    for (const auto& k : kept) near |= cv::norm(k.tip_px - d.tip_px) < 0.5 * std::max(k.width_px, d.width_px);
+    if (!near) kept.push_back(d);
+  }
+  st.detections = std::move(kept);
+}
+
+}  // namespace mt::mirror

@@ -1,0 +1,109 @@
+#pragma once
+// The per-camera 2D finger pipeline (the mirror tracker's multi-resolution
+// design). Low resolution, 1/factor of each side: frame differencing for
+// interest areas, vertical-only Sobel, unidirectional vertical region
+// growing, lines, joining of broken edges, reflection pairing. High
+// resolution, only inside windows around those pairs: Canny with
+// non-maximum suppression, lines again (horizontal ones dropped),
+// finger/reflection pairs, then each finger's two edges give the fingertip
+// (the silhouette's lowest point, corrected to the tip point closest to the
+// glass) and its pointing direction.
+//
+// Stateful: the background model and last frame's tips carry over between
+// frames of one camera. Every stage's output stays readable for overlays.
+
+#include <array>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "engine/mirror/detector_options.h"
+#include "engine/mirror/edge_lines.h"
+#include "engine/mirror/mirror_geometry.h"
+#include "engine/mirror/reflection_pairs.h"
+
+namespace mt::mirror {
+
+struct Detection {
+  cv::Point2d tip_px;        // full-resolution pixel where this camera sees the fingertip point
+  double yaw_deg = 0;        // image direction knuckle to tip, atan2(dy, dx)
+  double score = 0;          // 0..1
+  double width_px = 0;       // finger width at the tip
+  int left_pair = -1, right_pair = -1;  // indices into DetectorStages::low_pairs
+};
+
+enum class Stage { kLowRes, kInterest, kEdges, kLines, kPairs, kHighRes, kCount };
+inline constexpr const char* kStageNames[] = {"downscale", "interest", "edges", "lines", "pairs", "high-res"};
+
+// A finger as the low-resolution pass sees it: two edges with reflections,
+// a finger's width apart.
+struct LowResFinger {
+  int left_pair = -1, right_pair = -1;   // indices into low_pairs
+  EdgeLine left, right;                  // full-resolution coordinates
+  double width_px = 0;
+  bool single_edge = false;              // the other edge is a guess of typical width
+  cv::Rect roi;                          // its high-resolution window
+};
+
+struct DetectorStages {
+  int factor = 4;
+  cv::Mat low_grey;                      // CV_8U, low resolution
+  cv::Mat interest;                      // CV_8U 0/255, low resolution
+  cv::Mat low_edges;                     // CV_8S -1/0/+1, low resolution
+  std::vector<EdgeChain> low_regions;    // low-resolution coordinates
+  std::vector<EdgeLine> low_lines;       // before joining, low-resolution coordinates
+  std::vector<EdgeLine> low_joined;      // after joining
+  std::vector<ReflectionPair> low_pairs; // indices into low_joined
+  std::vector<LowResFinger> low_fingers;
+  std::vector<cv::Rect> rois;            // full-resolution windows, one per low-resolution finger
+  std::vector<cv::Mat> roi_canny;        // CV_8U per window
+  std::vector<EdgeLine> high_lines;      // full-resolution coordinates
+  std::vector<Detection> detections;
+  std::array<double, static_cast<int>(Stage::kCount)> stage_ms{};
+  double total_ms = 0;
+  bool first_frame = false;              // no background yet: the whole image was of interest
+};
+
+class CameraDetector {
+ public:
+  // geometry: the camera's calibration and the display; without it the 3D
+  // checks (height, display bounds, width in mm) are skipped.
+  // factor: low-resolution downscale (4 in the published design; 1 runs the
+  // same pipeline at full resolution).
+  CameraDetector(DetectorOptions options, std::optional<MirrorGeometry> geometry, int factor = 4);
+
+  // Runs every stage on one frame (8-bit BGR or grey) and returns them.
+  const DetectorStages& Process(const cv::Mat& image);
+  // Runs the frame again with other options, from the same background state
+  // (the GUI's instant re-run of a paused frame).
+  const DetectorStages& Rerun(const cv::Mat& image, const DetectorOptions& options);
+
+  void SetOptions(const DetectorOptions& options);
+  const DetectorOptions& options() const { return options_; }
+  const DetectorStages& stages() const { return stages_; }
+  const std::optional<MirrorGeometry>& geometry() const { return geometry_; }
+  void Reset();
+
+ private:
+  struct State {
+    cv::Mat background;   // CV_32F low resolution
+    cv::Mat previous;     // CV_8U low resolution
+    std::vector<cv::Point2d> last_tips_px;
+  };
+  const DetectorStages& Run(const cv::Mat& image, State& state);
+  void Interest(State& state);
+  void LowResLines();
+  void HighRes(const cv::Mat& image);
+
+  DetectorOptions options_;
+  std::optional<MirrorGeometry> geometry_;
+  int factor_;
+  State state_, before_last_;
+  DetectorStages stages_;
+};
+
+// Grey image at 1/factor of each side (area average).
+cv::Mat DownscaleGrey(const cv::Mat& image, int factor);
+
+}  // namespace mt::mirror

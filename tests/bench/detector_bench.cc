@@ -1,0 +1,82 @@
+// The per-camera 2D pipeline at 640x480 on one core, side by side with its
+// baselines over the same preloaded frames of the simulated rig:
+//   Multires  - the published design (low resolution 1/4 of each side, then
+//               Canny only inside the windows around reflection pairs)
+//   Fullres   - the same pipeline with the low-resolution stages at full size
+//   OpenCvCannyHough - plain full-frame Canny + HoughLinesP
+// Run: build/tests/detector_bench --benchmark_min_time=1
+#include <benchmark/benchmark.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "engine/mirror/detector.h"
+#include "engine/sim/sim_source.h"
+
+namespace {
+
+struct Frames {
+  std::vector<cv::Mat> images;  // camera 0, consecutive frames
+  mt::sim::Rig rig;
+};
+
+const Frames& Preloaded() {
+  static const Frames f = [] {
+    mt::sim::SimSource src(mt::sim::SimSourceOptions{});
+    Frames out;
+    out.rig = src.rig();
+    for (int i = 0; i < 120; ++i) out.images.push_back(src.Render(i).frames[0].image);
+    return out;
+  }();
+  return f;
+}
+
+void RunDetector(benchmark::State& state, int factor) {
+  const Frames& f = Preloaded();
+  mt::mirror::CameraDetector det(mt::mirror::DetectorOptions{},
+                                 mt::mirror::MirrorGeometry(f.rig.cameras[0], f.rig.display), factor);
+  det.Process(f.images[0]);  // the first frame has no background yet: all of it is of interest
+  size_t i = 1;
+  std::array<double, static_cast<int>(mt::mirror::Stage::kCount)> stage_sum{};
+  double windows = 0;
+  for (auto _ : state) {
+    const auto& st = det.Process(f.images[i]);
+    for (size_t k = 0; k < stage_sum.size(); ++k) stage_sum[k] += st.stage_ms[k];
+    windows += static_cast<double>(st.rois.size());
+    i = i + 1 < f.images.size() ? i + 1 : 1;
+  }
+  const double n = static_cast<double>(state.iterations());
+  for (size_t k = 0; k < stage_sum.size(); ++k)
+    state.counters[std::string(mt::mirror::kStageNames[k]) + "_ms"] = stage_sum[k] / n;
+  state.counters["windows"] = windows / n;
+  state.counters["frames_per_s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
+}
+
+void BM_Multires(benchmark::State& state) { RunDetector(state, 4); }
+void BM_Fullres(benchmark::State& state) { RunDetector(state, 1); }
+
+void BM_OpenCvCannyHough(benchmark::State& state) {
+  const Frames& f = Preloaded();
+  size_t i = 1;
+  cv::Mat grey, edges;
+  std::vector<cv::Vec4i> lines;
+  for (auto _ : state) {
+    cv::cvtColor(f.images[i], grey, cv::COLOR_BGR2GRAY);
+    cv::Canny(grey, edges, 24, 56);
+    cv::HoughLinesP(edges, lines, 1, CV_PI / 180, 30, 20, 4);
+    benchmark::DoNotOptimize(lines.data());
+    i = i + 1 < f.images.size() ? i + 1 : 1;
+  }
+  state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+BENCHMARK(BM_Multires)->Unit(benchmark::kMillisecond)->ComputeStatistics("median", [](const std::vector<double>& v) {
+  std::vector<double> s = v;
+  std::nth_element(s.begin(), s.begin() + static_cast<long>(s.size() / 2), s.end());
+  return s[s.size() / 2];
+});
+BENCHMARK(BM_Fullres)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OpenCvCannyHough)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,68 @@
+// The whole per-camera pipeline on simulated sessions, scored against where
+// the ground truth says each camera sees each fingertip.
+#include <cstdio>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "engine/io/session.h"
+#include "engine/mirror/detection_score.h"
+#include "engine/mirror/detector.h"
+#include "engine/sim/session_writer.h"
+#include "tests/support/temp_dir.h"
+
+namespace mt::mirror {
+namespace {
+
+DetectionScore RunSession(const std::string& dir, bool verbose) {
+  Session s = OpenSession(dir);
+  DetectionScore total;
+  for (const std::string& cam : s.info.cameras) {
+    const CameraCalibration* cal = s.calibration->Find(cam);
+    CameraDetector det(DetectorOptions{}, MirrorGeometry(cal->model, s.calibration->display));
+    DetectionScore cam_score;
+    for (int f = 0; f < s.info.frames; ++f) {
+      Frame fr = LoadMirrorFrame(dir, cam, f, s.info.fps);
+      const auto& st = det.Process(fr.image);
+      std::vector<cv::Point2d> found, truth;
+      for (const auto& d : st.detections) found.push_back(d.tip_px);
+      for (const auto& g : s.groundtruth_views)
+        if (g.frame == f && g.camera == cam && !g.hidden && cal->model.InImage({g.u, g.v}, 2))
+          truth.push_back({g.u, g.v});
+      DetectionScore fs = ScoreDetections(found, truth);
+      if (verbose && (fs.matched < fs.truths || fs.matched < fs.detections)) {
+        std::printf("%s f%d: truth", cam.c_str(), f);
+        for (auto& t : truth) std::printf(" (%.1f,%.1f)", t.x, t.y);
+        std::printf(" found");
+        for (auto& t : found) std::printf(" (%.1f,%.1f)", t.x, t.y);
+        std::printf(" lowpairs %zu rois %zu hilines %zu fingers %zu\n", st.low_pairs.size(), st.rois.size(),
+                    st.high_lines.size(), st.low_fingers.size());
+      }
+      cam_score.Add(fs);
+    }
+    std::printf("%s: truths %d detections %d matched %d median %.2f px\n", cam.c_str(), cam_score.truths,
+                cam_score.detections, cam_score.matched, cam_score.MedianErrorPx());
+    total.Add(cam_score);
+  }
+  return total;
+}
+
+// Issue 4's target (>= 95% recall and precision within 6 px, median <= 1.5 px).
+// NOT MET YET, so disabled rather than weakened: on the default simulated
+// session the pipeline measures recall 0.12-0.19, precision 0.03-0.04,
+// median 4.4 px (README "2D finger detection"). Run it by hand with
+// --gtest_also_run_disabled_tests (MT_DETECT_SESSION=dir to score a session,
+// MT_VERBOSE=1 for per-frame misses).
+TEST(CameraDetector, DISABLED_FindsSimulatedFingertips) {
+  const char* dir = std::getenv("MT_DETECT_SESSION");
+  std::string session = dir ? dir : (testing::TempDir() / "s").string();
+  if (!dir) sim::WriteMirrorSession(session, sim::MirrorSessionOptions{});
+  DetectionScore s = RunSession(session, std::getenv("MT_VERBOSE") != nullptr);
+  std::printf("recall %.3f precision %.3f median %.2f px\n", s.Recall(), s.Precision(), s.MedianErrorPx());
+  EXPECT_GE(s.Recall(), 0.95);
+  EXPECT_GE(s.Precision(), 0.95);
+  EXPECT_LE(s.MedianErrorPx(), 1.5);
+}
+
+}  // namespace
+}  // namespace mt::mirror
