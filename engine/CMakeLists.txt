@@ -32,5 +32,5 @@ mt_add_library(mt_mirror
   DEPS mt_io opencv_imgproc)
 
 mt_add_library(mt_hand
-  SOURCES hand/skin_model.cc
+  SOURCES hand/skin_model.cc hand/hand_tracker.cc
   DEPS mt_io opencv_imgproc)
