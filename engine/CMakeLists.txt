@@ -8,6 +8,7 @@ mt_add_library(mt_core
 mt_add_library(mt_io
   SOURCES io/atomic_file.cc io/json_cursor.cc io/box_file.cc io/clicks_file.cc
           io/calibration_file.cc io/csv.cc io/session.cc io/source.cc io/recorder.cc
+          io/settings_file.cc
   DEPS mt_core opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json Threads::Threads
   PCH <opencv2/core.hpp> <nlohmann/json.hpp> <string> <vector>)
 
@@ -34,3 +35,8 @@ mt_add_library(mt_mirror
 mt_add_library(mt_hand
   SOURCES hand/skin_model.cc hand/hand_tracker.cc
   DEPS mt_io opencv_imgproc)
+
+# The one place that wires stages together: settings for all of them.
+mt_add_library(mt_pipeline
+  SOURCES pipeline/settings.cc
+  DEPS mt_mirror mt_hand)

@@ -51,12 +51,7 @@ cv::Point2d FitAt(const std::deque<std::pair<int, cv::Point2d>>& seen, int frame
 std::span<const HandOptionInfo> HandOptionTable() { return kTable; }
 
 void HandOptions::Check() const {
-  for (const auto& info : kTable) {
-    double v = this->*info.field;
-    if (!std::isfinite(v) || v < info.min || v > info.max)
-      throw std::invalid_argument(std::string(info.name) + ": " + std::to_string(v) + " is outside [" +
-                                  std::to_string(info.min) + ", " + std::to_string(info.max) + "]");
-  }
+  CheckOptionRanges(*this, HandOptionTable());
   if (min_depth_mm >= max_depth_mm) throw std::invalid_argument("min_depth_mm: must be below max_depth_mm");
 }
 
@@ -80,10 +75,22 @@ const HandResult& HandTracker::Process(const cv::Mat& color, const cv::Mat& dept
   // that, the one with the most (knees, a shoulder, the table edge can be
   // nearer than the hand).
   HandResult best;
-  for (const Candidate& c : Candidates(depth)) {
+  CandidateSearch search;
+  std::array<double, 4> ms{};
+  auto lap = [t = std::chrono::steady_clock::now()](double& acc) mutable {
+    auto now = std::chrono::steady_clock::now();
+    acc += std::chrono::duration<double, std::milli>(now - t).count();
+    t = now;
+  };
+  while (true) {
+    auto c = NextCandidate(depth, search);
+    lap(ms[0]);
+    if (!c) break;
     result_ = HandResult{};
-    Segment(color, c);
+    Segment(color, *c);
+    lap(ms[1]);
     FindTips();
+    lap(ms[2]);
     if (best.depth_mask.empty() || result_.raw_tips_px.size() > best.raw_tips_px.size()) best = result_;
     if (best.raw_tips_px.size() >= 3) break;
   }
@@ -94,64 +101,78 @@ const HandResult& HandTracker::Process(const cv::Mat& color, const cv::Mat& dept
     CalibrateSkin(color, result_.depth_mask);
   }
   NameAndSmooth(depth);
+  lap(ms[3]);
+  result_.stage_ms = ms;
   result_.skin_calibrated = skin_.has_value();
   result_.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   ++frame_;
   return result_;
 }
 
-std::vector<HandTracker::Candidate> HandTracker::Candidates(const cv::Mat& depth) const {
+std::optional<HandTracker::Candidate> HandTracker::NextCandidate(const cv::Mat& depth, CandidateSearch& st) const {
   const double u = depth_units_mm_;
   const int lo = static_cast<int>(std::ceil(options_.min_depth_mm / u));
   const int hi = static_cast<int>(std::floor(options_.max_depth_mm / u));
   const int min_area = std::max(20, static_cast<int>(options_.min_hand_area_frac * depth.total()));
-  const double bin_mm = 2.0;
-  const int bins = static_cast<int>((options_.max_depth_mm - options_.min_depth_mm) / bin_mm) + 1;
-  cv::Mat free_mask;
-  cv::inRange(depth, cv::Scalar(lo), cv::Scalar(hi), free_mask);
-  std::vector<Candidate> out;
-  for (int k = 0; k < kMaxCandidates; ++k) {
+  if (st.free_mask.empty()) {
+    cv::inRange(depth, cv::Scalar(lo), cv::Scalar(hi), st.free_mask);
+    st.hist.assign(static_cast<size_t>(std::max(1, hi - lo + 1)), 0);
+  }
+  while (st.pending.empty()) {
+    if (st.bands++ >= kMaxCandidates) return std::nullopt;
     // The nearest surface of some size: the depth by which min_hand_area
-    // pixels are nearer (a few speckle pixels cannot set it). 2 mm bins.
-    std::vector<int> hist(bins, 0);
+    // pixels are nearer (a few speckle pixels cannot set it).
+    std::fill(st.hist.begin(), st.hist.end(), 0);
     for (int y = 0; y < depth.rows; ++y) {
       const uint16_t* d = depth.ptr<uint16_t>(y);
-      const uint8_t* m = free_mask.ptr<uint8_t>(y);
+      const uint8_t* m = st.free_mask.ptr<uint8_t>(y);
       for (int x = 0; x < depth.cols; ++x)
-        if (m[x]) ++hist[static_cast<int>((d[x] * u - options_.min_depth_mm) / bin_mm)];
+        if (m[x]) ++st.hist[d[x] - lo];
     }
-    int acc = 0, near_bin = -1;
-    for (int b = 0; b < bins && near_bin < 0; ++b)
-      if ((acc += hist[b]) >= min_area) near_bin = b;
-    if (near_bin < 0) break;
-    const double near_mm = options_.min_depth_mm + near_bin * bin_mm;
+    int acc = 0, near_raw = -1;
+    for (int b = 0; b < static_cast<int>(st.hist.size()) && near_raw < 0; ++b)
+      if ((acc += st.hist[b]) >= min_area) near_raw = lo + b;
+    if (near_raw < 0) return std::nullopt;
+    const double near_mm = near_raw * u;
     const int cut = std::min(hi, static_cast<int>((near_mm + options_.depth_band_mm) / u));
     cv::Mat band;
     cv::inRange(depth, cv::Scalar(lo), cv::Scalar(cut), band);
-    band &= free_mask;
-    cv::Mat labels, stats, centroids;
-    int n = cv::connectedComponentsWithStats(band, labels, stats, centroids, 8, CV_32S);
+    band &= st.free_mask;
+    // Connected components, then area and box per label in one pass of our
+    // own: connectedComponentsWithStats measured 0.51 ms at 320x240 on one
+    // core against 0.04 ms for the labelling alone plus 0.05 ms for this.
+    cv::Mat labels;
+    const int n = cv::connectedComponents(band, labels, 8, CV_32S);
+    std::vector<int> area(n, 0), x0(n, depth.cols), y0(n, depth.rows), x1(n, -1), y1(n, -1);
+    for (int y = 0; y < labels.rows; ++y) {
+      const int* l = labels.ptr<int>(y);
+      for (int x = 0; x < labels.cols; ++x) {
+        const int i = l[x];
+        if (!i) continue;
+        ++area[i];
+        x0[i] = std::min(x0[i], x), x1[i] = std::max(x1[i], x);
+        y0[i] = std::min(y0[i], y), y1[i] = std::max(y1[i], y);
+      }
+    }
     // Every large enough blob of this band is a candidate, largest first;
-    // the band is then taken out, so the next round starts farther away.
+    // the band is then taken out, so the next band starts farther away.
     std::vector<int> blobs;
     for (int i = 1; i < n; ++i)
-      if (stats.at<int>(i, cv::CC_STAT_AREA) >= min_area) blobs.push_back(i);
-    std::sort(blobs.begin(), blobs.end(), [&](int a, int b) {
-      return stats.at<int>(a, cv::CC_STAT_AREA) > stats.at<int>(b, cv::CC_STAT_AREA);
-    });
+      if (area[i] >= min_area) blobs.push_back(i);
+    std::sort(blobs.begin(), blobs.end(), [&](int a, int b) { return area[a] > area[b]; });
     for (int i : blobs) {
-      if (static_cast<int>(out.size()) >= kMaxCandidates) break;
       Candidate c;
       c.near_mm = near_mm;
       c.mask = labels == i;
-      c.box = cv::Rect(stats.at<int>(i, cv::CC_STAT_LEFT), stats.at<int>(i, cv::CC_STAT_TOP),
-                       stats.at<int>(i, cv::CC_STAT_WIDTH), stats.at<int>(i, cv::CC_STAT_HEIGHT));
-      out.push_back(std::move(c));
+      c.box = cv::Rect(cv::Point(x0[i], y0[i]), cv::Point(x1[i] + 1, y1[i] + 1));
+      st.pending.push_back(std::move(c));
     }
-    free_mask.setTo(0, band);
-    if (static_cast<int>(out.size()) >= kMaxCandidates) break;
+    st.free_mask.setTo(0, band);
   }
-  return out;
+  if (st.taken++ >= kMaxCandidates) return std::nullopt;
+  Candidate c = std::move(st.pending.front());
+  st.pending.erase(st.pending.begin());
+  return c;
 }
 
 void HandTracker::Segment(const cv::Mat& color, const Candidate& c) {
@@ -169,13 +190,19 @@ void HandTracker::Segment(const cv::Mat& color, const Candidate& c) {
     hand = r.depth_mask & skin_closed;
   }
   // Gaussian smoothing of the mask: a smooth outline for the angle test.
+  // Everything from here on works inside the blob's box (plus the blur's reach).
   const double sigma = options_.smooth_sigma_px * c.mask.cols / 320.0;
+  const int margin = static_cast<int>(std::ceil(3 * sigma)) + 2;
+  r.box = cv::Rect(c.box.x - margin, c.box.y - margin, c.box.width + 2 * margin, c.box.height + 2 * margin) &
+          cv::Rect(0, 0, c.mask.cols, c.mask.rows);
+  r.hand_mask = cv::Mat::zeros(c.mask.size(), CV_8U);
   if (sigma > 0) {
     cv::Mat blurred;
-    cv::GaussianBlur(hand, blurred, cv::Size(0, 0), sigma);
-    r.hand_mask = blurred > 127;
+    cv::GaussianBlur(hand(r.box), blurred, cv::Size(0, 0), sigma);
+    cv::Mat roi = r.hand_mask(r.box);
+    cv::compare(blurred, 127, roi, cv::CMP_GT);
   } else {
-    r.hand_mask = hand.clone();
+    hand(r.box).copyTo(r.hand_mask(r.box));
   }
 }
 
@@ -200,7 +227,7 @@ void HandTracker::FindTips() {
   HandResult& r = result_;
   if (r.hand_mask.empty() || cv::countNonZero(r.hand_mask) == 0) return;
   std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(r.hand_mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  cv::findContours(r.hand_mask(r.box), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE, r.box.tl());
   if (contours.empty()) return;
   auto largest = std::max_element(contours.begin(), contours.end(), [](const auto& a, const auto& b) {
     return cv::contourArea(a) < cv::contourArea(b);
@@ -209,14 +236,17 @@ void HandTracker::FindTips() {
   const double scale = r.hand_mask.cols / 320.0;
   cv::approxPolyDP(r.contour, r.polygon, options_.dp_epsilon_px * scale, true);
 
-  // Palm: the largest inscribed circle.
+  // Palm: the largest inscribed circle (in the box, one pixel of border so
+  // the image edge counts as outside).
+  const cv::Rect work = cv::Rect(r.box.x - 1, r.box.y - 1, r.box.width + 2, r.box.height + 2) &
+                        cv::Rect(0, 0, r.hand_mask.cols, r.hand_mask.rows);
   cv::Mat only(r.hand_mask.size(), CV_8U, cv::Scalar(0)), dist;
   cv::drawContours(only, std::vector<std::vector<cv::Point>>{r.contour}, 0, cv::Scalar(255), cv::FILLED);
-  cv::distanceTransform(only, dist, cv::DIST_L2, 3);
+  cv::distanceTransform(only(work), dist, cv::DIST_L2, 3);
   double max_d;
   cv::Point max_loc;
   cv::minMaxLoc(dist, nullptr, &max_d, nullptr, &max_loc);
-  r.palm_px = cv::Point2d(max_loc);
+  r.palm_px = cv::Point2d(max_loc + work.tl());
   r.palm_radius_px = max_d;
   if (max_d < 2) return;
 

@@ -25,6 +25,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "engine/core/option_table.h"
 #include "engine/hand/skin_model.h"
 #include "engine/io/session.h"
 
@@ -48,13 +49,7 @@ struct HandOptions {
   void Check() const;
 };
 
-struct HandOptionInfo {
-  const char* name;
-  const char* unit;
-  const char* meaning;
-  double HandOptions::*field;
-  double min, max;
-};
+using HandOptionInfo = OptionInfo<HandOptions>;
 std::span<const HandOptionInfo> HandOptionTable();
 
 struct NamedTip {
@@ -66,6 +61,7 @@ struct NamedTip {
 
 struct HandResult {
   cv::Mat depth_mask, skin_mask, hand_mask;  // CV_8U 0/255
+  cv::Rect box;                              // where the hand mask was worked on
   std::vector<cv::Point> contour;            // outer contour of the smoothed hand
   std::vector<cv::Point> polygon;            // Douglas-Peucker simplification
   std::vector<cv::Point2d> raw_tips_px;      // this frame's tips before naming and smoothing
@@ -75,6 +71,7 @@ struct HandResult {
   std::vector<NamedTip> tips;                // named, smoothed, with 3D
   bool skin_calibrated = false;
   double ms = 0;
+  std::array<double, 4> stage_ms{};          // candidates, skin + smoothing, outline + tips, names + 3D
 };
 
 class HandTracker {
@@ -93,7 +90,15 @@ class HandTracker {
     double near_mm = 0;
   };
   static constexpr int kMaxCandidates = 3;
-  std::vector<Candidate> Candidates(const cv::Mat& depth) const;
+  struct CandidateSearch {
+    cv::Mat free_mask;             // valid readings not yet in a band
+    std::vector<int> hist;         // per raw depth value
+    std::vector<Candidate> pending;
+    int bands = 0, taken = 0;
+  };
+  // The next blob to try as the hand, nearest band first; nullopt after
+  // kMaxCandidates or when nothing large is left.
+  std::optional<Candidate> NextCandidate(const cv::Mat& depth, CandidateSearch& search) const;
   void Segment(const cv::Mat& color, const Candidate& candidate);
   void CalibrateSkin(const cv::Mat& color, const cv::Mat& hand);
   void FindTips();

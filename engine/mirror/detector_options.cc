@@ -1,12 +1,6 @@
 #include "engine/mirror/detector_options.h"
 
-#include <cmath>
 #include <stdexcept>
-
-#include <opencv2/core.hpp>
-
-#include "engine/core/error.h"
-#include "engine/io/atomic_file.h"
 
 namespace mt::mirror {
 
@@ -41,57 +35,11 @@ const DetectorOptionInfo kTable[] = {
 std::span<const DetectorOptionInfo> DetectorOptionTable() { return kTable; }
 
 void DetectorOptions::Check() const {
-  for (const auto& info : kTable) {
-    double v = this->*info.field;
-    if (!std::isfinite(v) || v < info.min || v > info.max)
-      throw std::invalid_argument(std::string(info.name) + ": " + std::to_string(v) + " is outside [" +
-                                  std::to_string(info.min) + ", " + std::to_string(info.max) + "]");
-  }
+  CheckOptionRanges(*this, DetectorOptionTable());
   if (canny_low_grey > canny_high_grey)
     throw std::invalid_argument("canny_low_grey: must not exceed canny_high_grey");
   if (min_finger_width_mm > max_finger_width_mm)
     throw std::invalid_argument("min_finger_width_mm: must not exceed max_finger_width_mm");
-}
-
-DetectorOptions ReadDetectorSettings(const std::string& path) {
-  cv::FileStorage fs;
-  try {
-    fs.open(path, cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    throw InputError(path, "", std::string("not a settings file: ") + e.err);
-  }
-  if (!fs.isOpened()) throw InputError(path, "", "cannot open");
-  cv::FileNode node = fs["detector"];
-  if (!node.isMap()) throw InputError(path, "detector", "expected a map of settings");
-  DetectorOptions out;
-  for (auto it = node.begin(); it != node.end(); ++it) {
-    cv::FileNode item = *it;
-    const DetectorOptionInfo* info = nullptr;
-    for (const auto& i : kTable)
-      if (item.name() == i.name) info = &i;
-    if (!info) throw InputError(path, "detector." + item.name(), "unknown setting");
-    if (!item.isReal() && !item.isInt()) throw InputError(path, "detector." + item.name(), "expected a number");
-    double v = item.real();
-    if (!std::isfinite(v) || v < info->min || v > info->max)
-      throw InputError(path, "detector." + item.name(),
-                       "must lie in [" + cv::format("%g", info->min) + ", " + cv::format("%g", info->max) + "]");
-    out.*(info->field) = v;
-  }
-  try {
-    out.Check();
-  } catch (const std::invalid_argument& e) {
-    throw InputError(path, "detector", e.what());
-  }
-  return out;
-}
-
-void WriteDetectorSettings(const std::string& path, const DetectorOptions& options) {
-  options.Check();
-  cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
-  fs.startWriteStruct("detector", cv::FileNode::MAP);
-  for (const auto& info : kTable) fs << info.name << options.*info.field;
-  fs.endWriteStruct();
-  WriteFileAtomic(path, fs.releaseAndGetString());
 }
 
 }  // namespace mt::mirror

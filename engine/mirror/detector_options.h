@@ -8,7 +8,8 @@
 // low-resolution stages divide them by the downscale factor.
 
 #include <span>
-#include <string>
+
+#include "engine/core/option_table.h"
 
 namespace mt::mirror {
 
@@ -44,20 +45,7 @@ struct DetectorOptions {
   void Check() const;
 };
 
-struct DetectorOptionInfo {
-  const char* name;      // as in the settings file and the GUI
-  const char* unit;
-  const char* meaning;   // the GUI's tooltip
-  double DetectorOptions::*field;
-  double min, max;
-};
-
+using DetectorOptionInfo = OptionInfo<DetectorOptions>;
 std::span<const DetectorOptionInfo> DetectorOptionTable();
-
-// Settings file (OpenCV FileStorage YAML, a map "detector" of name: value).
-// Unknown names and out-of-range values throw mt::InputError naming the field;
-// missing names keep their defaults.
-DetectorOptions ReadDetectorSettings(const std::string& path);
-void WriteDetectorSettings(const std::string& path, const DetectorOptions& options);
 
 }  // namespace mt::mirror

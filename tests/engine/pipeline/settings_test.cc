@@ -1,0 +1,52 @@
+#include "engine/pipeline/settings.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/support/temp_dir.h"
+
+namespace mt::pipeline {
+namespace {
+
+TEST(Settings, RoundTripBothSections) {
+  auto dir = testing::TempDir();
+  Settings s;
+  s.detector.canny_high_grey = 33;
+  s.detector.max_hover_mm = 25;
+  s.hand.depth_band_mm = 140;
+  s.hand.use_skin = 0;
+  WriteSettings((dir / "s.yaml").string(), s);
+  Settings back = ReadSettings((dir / "s.yaml").string());
+  for (const auto& info : mirror::DetectorOptionTable())
+    EXPECT_EQ(back.detector.*info.field, s.detector.*info.field) << info.name;
+  for (const auto& info : hand::HandOptionTable()) EXPECT_EQ(back.hand.*info.field, s.hand.*info.field) << info.name;
+}
+
+TEST(Settings, MissingSectionsAndNamesKeepDefaults) {
+  auto dir = testing::TempDir();
+  testing::WriteText(dir / "s.yaml", "%YAML:1.0\n---\nhand:\n   tip_angle_deg: 75\n");
+  Settings s = ReadSettings((dir / "s.yaml").string());
+  EXPECT_EQ(s.hand.tip_angle_deg, 75);
+  EXPECT_EQ(s.hand.depth_band_mm, hand::HandOptions{}.depth_band_mm);
+  EXPECT_EQ(s.detector.canny_low_grey, mirror::DetectorOptions{}.canny_low_grey);
+}
+
+TEST(Settings, BadFilesNameFileAndField) {
+  auto dir = testing::TempDir();
+  auto error_of = [&](const std::string& name, const std::string& text) {
+    testing::WriteText(dir / name, text);
+    return testing::InputErrorOf([&] { ReadSettings((dir / name).string()); });
+  };
+  const std::string d = dir.string() + "/";
+  EXPECT_EQ(error_of("range.yaml", "%YAML:1.0\n---\ndetector:\n   pair_dx_px: 500\n"),
+            d + "range.yaml: detector.pair_dx_px: must lie in [0, 80]");
+  EXPECT_EQ(error_of("unknown.yaml", "%YAML:1.0\n---\nhand:\n   tip_angel_deg: 5\n"),
+            d + "unknown.yaml: hand.tip_angel_deg: unknown setting");
+  EXPECT_EQ(error_of("text.yaml", "%YAML:1.0\n---\nhand:\n   use_skin: yes\n"),
+            d + "text.yaml: hand.use_skin: expected a number");
+  EXPECT_EQ(error_of("order.yaml", "%YAML:1.0\n---\ndetector:\n   canny_low_grey: 50\n   canny_high_grey: 20\n"),
+            d + "order.yaml: detector: canny_low_grey: must not exceed canny_high_grey");
+  EXPECT_NE(error_of("garbage.yaml", "{{{ not yaml").find("garbage.yaml"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mt::pipeline
