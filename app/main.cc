@@ -7,6 +7,7 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include "app/cli_calibrate.h"
+#include "app/cli_hand.h"
 #include "app/cli_record.h"
 #include "app/cli_simulate.h"
 #ifdef MT_WITH_GUI
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   int exit_code = 0;
   mt::cli::AddCalibrateCommand(app, exit_code);
+  mt::cli::AddHandCommand(app, exit_code);
   mt::cli::AddRecordCommand(app, exit_code);
   mt::cli::AddSimulateCommand(app, exit_code);
 #ifdef MT_WITH_GUI

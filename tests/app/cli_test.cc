@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/io/csv.h"
 #include "engine/io/session.h"
 #include "tests/support/temp_dir.h"
 
@@ -233,6 +234,49 @@ TEST(CliRecord, ACameraThatDoesNotOpenIsBadInputNamingTheDevice) {
   EXPECT_EQ(r.code, 2);
   EXPECT_EQ(r.err, "mirrortrack: /dev/video97: no such camera device\n");
   EXPECT_FALSE(std::filesystem::exists(dir / "session.json"));
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliHand, TracksADepthSessionThroughBadFramesAndScoresIt) {
+  const auto dir = mt::testing::TempDir() / "d";
+  ASSERT_EQ(Exec("simulate --kind depth --out " + dir.string() + " --frames 20 --seed 3").code, 0);
+  // One frame gone, one corrupt: the tracker says so and goes on.
+  std::filesystem::remove(dir / "depth" / "000005.png");
+  mt::testing::WriteText(dir / "depth" / "000009.png", "not a png");
+  const std::string out = (dir / "fingertips.csv").string();
+  const CmdResult r = Exec("hand " + dir.string() + " --out " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("frame 5: missing"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("frame 9: unreadable"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(LastLine(r.out));
+  EXPECT_EQ(j["frames_missing"], 2);
+  EXPECT_GE(j["groundtruth"]["found_within_10px"].get<double>(), 0.95);
+  EXPECT_GE(j["groundtruth"]["named_right"].get<double>(), 0.95);
+  // The file per the spec, every row a named finger of a tracked frame.
+  const auto rows = mt::ReadCsvRows<mt::FingertipRow>(out);
+  EXPECT_EQ(static_cast<int>(rows.size()), j["tips"].get<int>());
+  for (const auto& row : rows) {
+    EXPECT_NE(row.frame, 5);
+    EXPECT_NE(row.frame, 9);
+    EXPECT_GT(row.z_mm, 300);
+  }
+}
+
+TEST(CliHand, BadInputExitsTwo) {
+  const auto dir = mt::testing::TempDir();
+  ASSERT_EQ(Exec("simulate --out " + (dir / "m").string() + " --frames 1").code, 0);
+  CmdResult r = Exec("hand " + (dir / "m").string() + " --out " + (dir / "f.csv").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("session.json: kind: expected a depth session"), std::string::npos) << r.err;
+  mt::testing::WriteText(dir / "s.yaml", "%YAML:1.0\n---\nhand:\n   depth_band_mm: -3\n");
+  ASSERT_EQ(Exec("simulate --kind depth --out " + (dir / "d").string() + " --frames 1").code, 0);
+  r = Exec("hand " + (dir / "d").string() + " --out " + (dir / "f.csv").string() + " --settings " + (dir / "s.yaml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("s.yaml: hand.depth_band_mm: must lie in"), std::string::npos) << r.err;
+  EXPECT_EQ(Exec("hand " + (dir / "d").string()).code, 2);  // --out is required
 }
 
 }  // namespace

@@ -1,0 +1,111 @@
+#include "app/cli_hand.h"
+
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "app/cli_common.h"
+#include "engine/core/error.h"
+#include "engine/hand/hand_tracker.h"
+#include "engine/io/csv.h"
+#include "engine/io/session.h"
+#include "engine/pipeline/settings.h"
+
+namespace mt::cli {
+
+namespace {
+
+struct HandArgs {
+  std::string session, out, settings;
+};
+
+int RunHand(const HandArgs& a) {
+  const Session s = OpenSession(a.session);
+  if (s.info.kind != SessionKind::kDepth)
+    throw InputError(a.session + "/session.json", "kind", "expected a depth session (\"kind\": \"depth\")");
+  hand::HandOptions options;
+  if (!a.settings.empty()) options = pipeline::ReadSettings(a.settings).hand;
+  hand::HandTracker tracker(options, s.info.intrinsics, s.info.depth_units_mm);
+
+  std::vector<FingertipRow> rows;
+  int missing = 0, with_hand = 0;
+  double tracker_ms = 0;
+  // Scored against the session's ground truth when it has some: a tip is
+  // found when one of ours lies within 10 px, named right when that one has
+  // its name.
+  int truths = 0, found = 0, named_right = 0, false_tips = 0;
+  double error_sum = 0;
+  ProgressBar bar("hand");
+  for (int f = 0; f < s.info.frames; ++f) {
+    bar.Update(f, s.info.frames);
+    const DepthFrame frame = LoadDepthFrame(a.session, f);
+    if (!frame.ok()) {
+      ++missing;
+      std::fprintf(stderr, "mirrortrack: warning: %s: frame %d: %s; going on\n", a.session.c_str(), f,
+                   frame.error.c_str());
+      continue;
+    }
+    const hand::HandResult& r = tracker.Process(frame.color, frame.depth);
+    tracker_ms += r.ms;
+    with_hand += !r.tips.empty();
+    for (const auto& t : r.tips)
+      rows.push_back({f, hand::kFingers[t.finger], t.px.x, t.px.y, t.point_mm.x, t.point_mm.y, t.point_mm.z});
+    if (!s.depth_groundtruth.empty()) {
+      std::vector<char> used(r.tips.size(), 0);
+      for (const auto& g : s.depth_groundtruth) {
+        if (g.frame != f) continue;
+        ++truths;
+        int best = -1;
+        double best_d = 10.0;
+        for (size_t i = 0; i < r.tips.size(); ++i) {
+          const double d = cv::norm(r.tips[i].px - cv::Point2d(g.u, g.v));
+          if (!used[i] && d <= best_d) best_d = d, best = static_cast<int>(i);
+        }
+        if (best < 0) continue;
+        used[best] = 1;
+        ++found;
+        error_sum += best_d;
+        named_right += g.finger == hand::kFingers[r.tips[best].finger];
+      }
+      for (char u : used) false_tips += !u;
+    }
+  }
+  bar.Update(s.info.frames, s.info.frames);
+  const int processed = s.info.frames - missing;
+  if (processed == 0) throw InputError(a.session, "", "no readable depth frame: nothing to track");
+  WriteCsvRows(a.out, rows);
+  nlohmann::json summary = {{"command", "hand"},
+                            {"session", a.session},
+                            {"out", a.out},
+                            {"frames", s.info.frames},
+                            {"frames_missing", missing},
+                            {"frames_with_hand", with_hand},
+                            {"tips", rows.size()},
+                            {"tracker_ms_per_frame", tracker_ms / processed}};
+  if (truths > 0)
+    summary["groundtruth"] = {{"tips", truths},
+                              {"found_within_10px", static_cast<double>(found) / truths},
+                              {"named_right", found ? static_cast<double>(named_right) / found : 0.0},
+                              {"mean_error_px", found ? error_sum / found : 0.0},
+                              {"false_tips_per_frame", static_cast<double>(false_tips) / processed}};
+  PrintSummary(summary);
+  return 0;
+}
+
+}  // namespace
+
+void AddHandCommand(CLI::App& app, int& exit_code) {
+  auto a = std::make_shared<HandArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "hand",
+      "Depth-camera hand tracker over a depth session: each fingertip found, named (thumb..little) and placed in 3D; "
+      "writes fingertips.csv and, when the session has ground truth, scores against it");
+  cmd->add_option("session", a->session, "Depth session directory (session.json with \"kind\": \"depth\")")
+      ->required();
+  cmd->add_option("--out", a->out, "fingertips.csv to write: frame,finger,u,v,x_mm,y_mm,z_mm (depth camera frame)")
+      ->required();
+  cmd->add_option("--settings", a->settings, "Settings file (YAML; its \"hand\" section)");
+  cmd->callback([a, &exit_code] { exit_code = Guarded([&] { return RunHand(*a); }); });
+}
+
+}  // namespace mt::cli
