@@ -33,7 +33,7 @@ mt_add_library(mt_mirror
   DEPS mt_io opencv_imgproc)
 
 mt_add_library(mt_hand
-  SOURCES hand/skin_model.cc hand/hand_tracker.cc
+  SOURCES hand/skin_model.cc hand/hand_tracker.cc hand/markers.cc
   DEPS mt_io opencv_imgproc)
 
 # The one place that wires stages together: settings for all of them.

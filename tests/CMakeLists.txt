@@ -37,7 +37,8 @@ mt_add_test(mirror_test
 add_executable(detector_bench bench/detector_bench.cc)
 target_link_libraries(detector_bench PRIVATE mt_mirror mt_sim benchmark::benchmark)
 mt_target_defaults(detector_bench)
-mt_add_test(hand_test SOURCES engine/hand/skin_model_test.cc engine/hand/hand_tracker_test.cc DEPS mt_hand mt_sim)
+mt_add_test(hand_test SOURCES engine/hand/skin_model_test.cc engine/hand/hand_tracker_test.cc engine/hand/markers_test.cc
+  DEPS mt_hand mt_sim)
 add_executable(hand_bench bench/hand_bench.cc)
 target_link_libraries(hand_bench PRIVATE mt_hand mt_sim benchmark::benchmark)
 mt_target_defaults(hand_bench)
