@@ -8,6 +8,7 @@
 #include "engine/core/error.h"
 #include "engine/hand/hand_tracker.h"
 #include "engine/io/csv.h"
+#include "engine/io/depth_camera.h"
 #include "engine/io/session.h"
 #include "engine/pipeline/settings.h"
 
@@ -17,9 +18,46 @@ namespace {
 
 struct HandArgs {
   std::string session, out, settings;
+  bool live = false;
+  std::string live_uri;
+  double seconds = 10;
 };
 
+// A live depth camera: track until --seconds have passed; fingertips.csv is
+// rewritten (atomically) every second so a crash loses at most that.
+int RunHandLive(const HandArgs& a) {
+  hand::HandOptions options;
+  if (!a.settings.empty()) options = pipeline::ReadSettings(a.settings).hand;
+  auto camera = OpenDepthCamera(a.live_uri);
+  hand::HandTracker tracker(options, camera->intrinsics(), camera->depth_units_mm());
+  std::vector<FingertipRow> rows;
+  int frames = 0, failed = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  double last_save = 0;
+  while (elapsed() < a.seconds) {
+    const DepthFrame f = camera->Read(1000);
+    if (!f.ok()) {
+      ++failed;
+      std::fprintf(stderr, "mirrortrack: warning: %s: %s\n", camera->description().c_str(), f.error.c_str());
+      if (failed >= 5) throw InputError(camera->description(), "", "no frames: " + f.error);
+      continue;
+    }
+    const hand::HandResult& r = tracker.Process(f.color, f.depth);
+    for (const auto& t : r.tips)
+      rows.push_back({frames, hand::kFingers[t.finger], t.px.x, t.px.y, t.point_mm.x, t.point_mm.y, t.point_mm.z});
+    ++frames;
+    if (elapsed() - last_save >= 1.0) WriteCsvRows(a.out, rows), last_save = elapsed();
+  }
+  WriteCsvRows(a.out, rows);
+  PrintSummary({{"command", "hand"}, {"live", camera->description()}, {"out", a.out}, {"frames", frames},
+                {"tips", rows.size()}, {"seconds", elapsed()}});
+  return 0;
+}
+
 int RunHand(const HandArgs& a) {
+  if (a.live) return RunHandLive(a);
+  if (a.session.empty()) throw InputError("SESSION", "", "give a depth session directory, or --live for a camera");
   const Session s = OpenSession(a.session);
   if (s.info.kind != SessionKind::kDepth)
     throw InputError(a.session + "/session.json", "kind", "expected a depth session (\"kind\": \"depth\")");
@@ -100,8 +138,10 @@ void AddHandCommand(CLI::App& app, int& exit_code) {
       "hand",
       "Depth-camera hand tracker over a depth session: each fingertip found, named (thumb..little) and placed in 3D; "
       "writes fingertips.csv and, when the session has ground truth, scores against it");
-  cmd->add_option("session", a->session, "Depth session directory (session.json with \"kind\": \"depth\")")
-      ->required();
+  cmd->add_option("session", a->session, "Depth session directory (session.json with \"kind\": \"depth\")");
+  cmd->add_flag("--live", a->live, "Track a live depth camera through OpenNI2 instead of a session");
+  cmd->add_option("--device", a->live_uri, "With --live: the OpenNI2 device URI (default: the first camera)");
+  cmd->add_option("--seconds", a->seconds, "With --live: how long to track")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--out", a->out, "fingertips.csv to write: frame,finger,u,v,x_mm,y_mm,z_mm (depth camera frame)")
       ->required();
   cmd->add_option("--settings", a->settings, "Settings file (YAML; its \"hand\" section)");

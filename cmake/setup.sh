@@ -10,6 +10,8 @@ PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config git
   # engine
   libopencv-dev libeigen3-dev libceres-dev nlohmann-json3-dev libcli11-dev
+  # live depth cameras (optional at build time; the build uses it when present)
+  libopenni2-dev
   # outputs: OSC / TUIO
   liblo-dev liblo-tools
   # GUI and offscreen rendering

@@ -8,9 +8,16 @@ mt_add_library(mt_core
 mt_add_library(mt_io
   SOURCES io/atomic_file.cc io/json_cursor.cc io/box_file.cc io/clicks_file.cc
           io/calibration_file.cc io/csv.cc io/session.cc io/source.cc io/recorder.cc
-          io/settings_file.cc
+          io/settings_file.cc io/depth_camera.cc
   DEPS mt_core opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json Threads::Threads
   PCH <opencv2/core.hpp> <nlohmann/json.hpp> <string> <vector>)
+# Live depth cameras when Debian's libopenni2-dev is there (cmake/setup.sh installs it).
+pkg_check_modules(OPENNI2 IMPORTED_TARGET libopenni2)
+if(OPENNI2_FOUND)
+  target_link_libraries(mt_io PRIVATE PkgConfig::OPENNI2)
+  set_source_files_properties(io/depth_camera.cc PROPERTIES COMPILE_DEFINITIONS MT_WITH_OPENNI2)
+  message(STATUS "OpenNI2 found: live depth cameras enabled")
+endif()
 
 mt_add_library(mt_sim
   SOURCES sim/rig.cc sim/scene.cc sim/ray_scene.cc sim/renderer.cc sim/session_writer.cc

@@ -277,6 +277,20 @@ TEST(CliHand, BadInputExitsTwo) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("s.yaml: hand.depth_band_mm: must lie in"), std::string::npos) << r.err;
   EXPECT_EQ(Exec("hand " + (dir / "d").string()).code, 2);  // --out is required
+  r = Exec("hand --out " + (dir / "f.csv").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("give a depth session directory, or --live"), std::string::npos) << r.err;
+}
+
+TEST(CliHand, LiveWithoutACameraSaysSo) {
+  // No depth camera on a build machine: one clear line, exit 2, no file.
+  const auto dir = mt::testing::TempDir();
+  const CmdResult r = Exec("hand --live --seconds 1 --out " + (dir / "f.csv").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(r.err.find("openni2:any: no depth camera") != std::string::npos ||
+              r.err.find("openni2:any: this build has no OpenNI2") != std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "f.csv"));
 }
 
 }  // namespace
