@@ -7,6 +7,7 @@
 
 #include "app/gui/app_state.h"
 #include "app/gui/backend.h"
+#include "app/gui/hand_panel.h"
 #include "app/gui/panels.h"
 
 namespace mt::gui {
@@ -27,26 +28,58 @@ struct ImGuiContextScope {
   ~ImGuiContextScope() { ImGui::DestroyContext(); }
 };
 
+// Top-right switch between the two systems: the mirror rig and the depth
+// hand tracker (the simulated depth hand when no depth session is open).
+void DrawModeSwitch(ImVec2 ds, bool mirror_available, bool* hand_mode) {
+  const ImVec2 size(250, 34);
+  ImGui::SetNextWindowPos(ImVec2(ds.x - size.x, 0));
+  ImGui::SetNextWindowSize(size);
+  ImGui::Begin("##mode", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings);
+  if (mirror_available) {
+    if (ImGui::RadioButton("mirror rig", !*hand_mode)) *hand_mode = false;
+    ImGui::SameLine();
+  }
+  if (ImGui::RadioButton("hand tracker", *hand_mode)) *hand_mode = true;
+  ImGui::End();
+}
+
 }  // namespace
 
 int RunGui(const std::string& session_dir, double max_seconds) {
   ImGuiContextScope imgui;
   // the session first: a broken one is bad input (exit 2) with or without a display
-  AppOptions o;
-  o.session_dir = session_dir;
-  o.defer_textures = true;
-  AppState app(o);
+  const bool depth_session = !session_dir.empty() && ReadSessionInfo(session_dir).kind == SessionKind::kDepth;
+  std::unique_ptr<AppState> app;
+  std::unique_ptr<HandState> hand;
+  if (depth_session) {
+    hand = std::make_unique<HandState>(session_dir, 1);
+  } else {
+    AppOptions o;
+    o.session_dir = session_dir;
+    o.defer_textures = true;
+    app = std::make_unique<AppState>(o);
+  }
+  bool hand_mode = depth_session;
   std::unique_ptr<Backend> backend = MakeWindowBackend(1440, 900, "mirrortrack");
-  app.Seek(0);
+  if (app) app->Seek(0);
+  if (hand) hand->Seek(0);
   const double t0 = Now();
   while (backend->NewFrame()) {
-    app.Update(Now());
-    DrawUi(app, backend->Size());
+    if (hand_mode) {
+      if (!hand) hand = std::make_unique<HandState>("", 1), hand->Seek(0);
+      hand->Update(Now());
+      DrawHandPanel(*hand, ImVec2(0, 0), backend->Size());
+    } else {
+      app->Update(Now());
+      DrawUi(*app, backend->Size());
+    }
+    DrawModeSwitch(backend->Size(), app != nullptr, &hand_mode);
     backend->EndFrame();
     if (max_seconds > 0 && Now() - t0 > max_seconds) break;
   }
   return 0;
 }
+
 
 std::vector<SnapshotView> RenderSnapshots(int width, int height) {
   ImGuiContextScope imgui;
@@ -71,6 +104,20 @@ std::vector<SnapshotView> RenderSnapshots(int width, int height) {
   for (int c = 0; c < static_cast<int>(app.camera_names().size()); ++c)
     render("camera_" + app.camera_names()[c], Layout::kCamera, c);
   render("display_map", Layout::kDisplayMap, 0);
+  // The hand tracker on the simulated depth hand, tracked over frames 30..45
+  // at a fixed 30 frames/s so its smoothing and the water's ripples repeat.
+  HandState hand("", 1, /*playing=*/false);
+  hand.surface_depth_mm = 460;
+  for (int f = 30; f <= 45; ++f) {
+    hand.Seek(f);
+    hand.Update(f / 30.0);
+  }
+  for (int i = 0; i < 2; ++i) {
+    backend.NewFrame();
+    DrawHandPanel(hand, ImVec2(0, 0), backend.Size());
+    backend.EndFrame();
+  }
+  views.push_back({"hand", backend.ReadPixels()});
   return views;
 }
 

@@ -62,10 +62,14 @@ HandTracker::HandTracker(HandOptions options, DepthIntrinsics intrinsics, double
 }
 
 void HandTracker::Reset() {
+  ResetTracks();
+  skin_.reset();
+}
+
+void HandTracker::ResetTracks() {
   tracks_ = {};
   frame_ = 0;
   thumb_side_ = 0;
-  skin_.reset();
 }
 
 const HandResult& HandTracker::Process(const cv::Mat& color, const cv::Mat& depth) {

@@ -81,7 +81,9 @@ class HandTracker {
   const HandResult& Process(const cv::Mat& color, const cv::Mat& depth);
   const HandResult& result() const { return result_; }
   void SetSkinModel(std::optional<HistogramSkinModel> model) { skin_ = std::move(model); }
-  void Reset();
+  void Reset();        // forget the tracks and the self-calibrated skin model
+  void ResetTracks();  // forget the tracks only (a jump in time)
+  bool has_skin_model() const { return skin_.has_value(); }
 
  private:
   struct Candidate {
