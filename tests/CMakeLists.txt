@@ -16,7 +16,8 @@ target_compile_definitions(cli_test PRIVATE MT_EXE="$<TARGET_FILE:mirrortrack>")
 add_dependencies(cli_test mirrortrack)
 
 if(MIRRORTRACK_GUI)
-  mt_add_test(gui_test SOURCES app/snapshot_test.cc app/gui_window_test.cc app/hand_panel_test.cc DEPS mt_gui)
+  mt_add_test(gui_test SOURCES app/snapshot_test.cc app/gui_window_test.cc app/hand_panel_test.cc app/gui_calibration_test.cc
+    DEPS mt_gui mt_stereo)
   target_compile_definitions(gui_test PRIVATE MT_EXE="$<TARGET_FILE:mirrortrack>")
   add_dependencies(gui_test mirrortrack)
 endif()

@@ -1,6 +1,10 @@
 #include "app/gui/app_state.h"
 
 #include <chrono>
+#include <filesystem>
+
+#include "engine/io/box_file.h"
+#include "engine/sim/box_clicks.h"
 
 namespace mt::gui {
 
@@ -8,12 +12,18 @@ AppState::AppState(const AppOptions& o) : options_(o), playing_(o.playing) {
   if (o.session_dir.empty()) {
     sim::SimSourceOptions so;
     so.seed = o.seed;
+    if (o.calibration_scene) {
+      so.scene.hands = 0;
+      so.scene.person = false;
+      so.render.calibration_box = sim::MakeSimBox48(sim::MakeRig(so.rig).display);
+    }
     auto s = std::make_unique<sim::SimSource>(so);
     sim_ = s.get();
     calibration_ = s->rig().ToCalibration();
     display_ = s->rig().display;
     source_ = std::move(s);
-    source_label_ = "simulated rig (seed " + std::to_string(o.seed) + ")";
+    source_label_ = std::string(o.calibration_scene ? "simulated rig with the calibration box" : "simulated rig") +
+                    " (seed " + std::to_string(o.seed) + ")";
   } else {
     session_ = OpenSession(o.session_dir);
     source_ = std::make_unique<SessionSource>(o.session_dir);
@@ -22,9 +32,18 @@ AppState::AppState(const AppOptions& o) : options_(o), playing_(o.playing) {
     source_label_ = "session " + o.session_dir;
   }
   camera_names_ = source_->CameraNames();
+  box_points_ = (sim_ ? sim::MakeSimBox48(display_).box : DefaultBox48(display_)).points_in_display;
   textures_.resize(camera_names_.size());
   marks_.resize(camera_names_.size());
   view_states.resize(camera_names_.size());
+  last_views.resize(camera_names_.size());
+  stages_.resize(camera_names_.size());
+  for (const auto& name : camera_names_) {
+    std::optional<mirror::MirrorGeometry> g;
+    if (calibration_)
+      if (const CameraCalibration* c = calibration_->Find(name)) g.emplace(c->model, display_);
+    detectors_.push_back(std::make_unique<mirror::CameraDetector>(detector_options_, g));
+  }
   if (o.background_fetch) pump_ = std::make_unique<FramePump>(source_.get());
   if (!o.defer_textures) Seek(0);
 }
@@ -93,11 +112,77 @@ void AppState::Show(FrameSet set) {
     textures_[c].Upload(img.data, img.cols, img.rows, img.channels(), static_cast<int>(img.step));
   }
   ComputeMarks();
+  Detect(false);
+}
+
+void AppState::Detect(bool rerun) {
+  for (size_t c = 0; c < detectors_.size() && c < current_.frames.size(); ++c) {
+    const cv::Mat& img = current_.frames[c].image;
+    if (img.empty()) {
+      stages_[c] = mirror::DetectorStages{};
+      continue;
+    }
+    stages_[c] = rerun ? detectors_[c]->Rerun(img, detector_options_) : detectors_[c]->Process(img);
+  }
+}
+
+void AppState::SetDetectorOptions(const mirror::DetectorOptions& o) {
+  o.Check();
+  detector_options_ = o;
+  for (auto& d : detectors_) d->SetOptions(o);
+  Detect(true);
+}
+
+mirror::DetectionScore AppState::FrameScore() const {
+  mirror::DetectionScore total;
+  for (size_t c = 0; c < stages_.size() && c < marks_.size(); ++c) {
+    std::vector<cv::Point2d> found, truth;
+    for (const auto& d : stages_[c].detections) found.push_back(d.tip_px);
+    for (const auto& m : marks_[c])
+      if (!m.hidden) truth.push_back({m.u, m.v});
+    total.Add(mirror::ScoreDetections(found, truth));
+  }
+  return total;
+}
+
+const cv::Mat& AppState::image(int cam) const {
+  static const cv::Mat empty;
+  return cam < static_cast<int>(current_.frames.size()) ? current_.frames[cam].image : empty;
+}
+
+CalibrationSession& AppState::calibration_session() {
+  if (!calib_) {
+    CalibrationBox box = DefaultBox48(display_);
+    if (sim_) {
+      box = sim::MakeSimBox48(display_).box;
+    } else if (session_) {
+      const std::string p = options_.session_dir + "/box48.json";
+      if (std::filesystem::exists(p)) box = ReadBoxFile(p);
+    }
+    std::vector<cv::Size> sizes;
+    for (size_t c = 0; c < camera_names_.size(); ++c) {
+      const cv::Mat& img = image(static_cast<int>(c));
+      sizes.push_back(img.empty() ? cv::Size(640, 480) : img.size());
+    }
+    calib_ = std::make_unique<CalibrationSession>(box, display_, camera_names_, sizes, options_.clicks_path);
+  }
+  return *calib_;
 }
 
 void AppState::ComputeMarks() {
   for (auto& m : marks_) m.clear();
   tips_.clear();
+  struct TrailUpdate {
+    AppState* a;
+    ~TrailUpdate() {
+      // Each tip's last second of motion, for the 3D view.
+      for (const auto& t : a->tips_) {
+        auto& tr = a->trails_[t.id];
+        tr.emplace_back(t.x_mm, t.y_mm, t.z_mm);
+        while (tr.size() > 30) tr.pop_front();
+      }
+    }
+  } trail_update{this};
   if (sim_) {
     const sim::SceneState s = sim_->StateAt(frame_index_);
     for (const auto& f : s.fingers) {

@@ -8,7 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "app/gui/calib_state.h"
 #include "app/gui/frame_pump.h"
+#include "engine/mirror/detection_score.h"
+#include "engine/mirror/detector.h"
+#include "engine/pipeline/settings.h"
+#include <deque>
+#include <map>
 #include "engine/io/calibration_file.h"
 #include "engine/io/session.h"
 #include "engine/sim/sim_source.h"
@@ -24,6 +30,17 @@ struct AppOptions {
   bool background_fetch = true;  // false: frames load synchronously (snapshots, tests)
   bool show_timings = true;      // false: no measured times on screen, so snapshots repeat
   bool defer_textures = false;   // true: load no frame until Seek (no GL context yet)
+  // The simulated rig with the calibration box on the display and no hands:
+  // the scene of the calibration workflow.
+  bool calibration_scene = false;
+  std::string clicks_path = "clicks.json";            // autosaved while clicking
+  std::string calibration_path = "calibration.yaml";  // written by Solve
+};
+
+// Which 2D stages the camera panes draw.
+struct StageOverlays {
+  bool interest = false, edges = false, regions = false, lines = false, joins = true, pairs = true, windows = true,
+       canny = false, tips = true;
 };
 
 // A ground-truth fingertip as one camera sees it.
@@ -64,17 +81,53 @@ class AppState {
   const std::optional<Calibration>& calibration() const { return calibration_; }
   const DisplayGeometry& display() const { return display_; }
   const std::string& source_label() const { return source_label_; }
+  // The simulated rig (only when the source is the simulator).
+  const sim::Rig& sim_rig() const { return sim_->rig(); }
+  bool is_simulated() const { return sim_ != nullptr; }
   double fetch_ms() const;
   double display_fps() const { return display_fps_; }
   int dropped_frames() const { return dropped_; }
 
   std::vector<widgets::ImageViewState> view_states;
+  std::vector<widgets::ImageView> last_views;  // where each pane drew its image last (screen mapping)
   bool show_groundtruth = true;
   bool show_timings() const { return options_.show_timings; }
+
+  // The 2D detector on every shown frame, per camera.
+  const mirror::DetectorStages& stages(int cam) const { return stages_[cam]; }
+  const mirror::DetectorOptions& detector_options() const { return detector_options_; }
+  // New options: the paused frame is detected again at once.
+  void SetDetectorOptions(const mirror::DetectorOptions& o);
+  StageOverlays overlays;
+  // Detections against the ground truth marks of this frame (6 px).
+  mirror::DetectionScore FrameScore() const;
+  bool has_groundtruth() const { return sim_ != nullptr || (session_ && !session_->groundtruth_views.empty()); }
+
+  // The calibration workflow (created on first use).
+  CalibrationSession& calibration_session();
+  bool calibrating = false;  // camera panes take clicks
+  ImVec2 solve_button_min, solve_button_max;  // where the Solve button was drawn (tests)
+  // The view the window shows (a Layout; the status bar's selector), and for
+  // the camera view, which camera.
+  int layout = 0, layout_camera = 0;
+  std::map<std::string, std::pair<ImVec2, ImVec2>> slider_rects;  // tuning sliders' screen rectangles (tests)
+  // Tuning
+  pipeline::Settings settings;
+  char settings_path[256] = "settings.yaml";
+  std::string tuning_message;
+  // 3D view: the box's marks and each ground-truth tip's recent path.
+  const std::vector<cv::Point3d>& box_points() const { return box_points_; }
+  const std::map<int, std::deque<cv::Vec3d>>& trails() const { return trails_; }
+  // 3D view orbit
+  float view_yaw_deg = -30, view_pitch_deg = 35, view_distance_mm = 900;
+  const AppOptions& options() const { return options_; }
+  // The current frame's image of one camera (empty when it failed).
+  const cv::Mat& image(int cam) const;
 
  private:
   void Show(FrameSet set);
   void ComputeMarks();
+  void Detect(bool rerun);
 
   AppOptions options_;
   std::unique_ptr<FrameSource> source_;
@@ -96,6 +149,12 @@ class AppState {
   std::vector<widgets::Texture> textures_;
   std::vector<std::vector<TipMark>> marks_;
   std::vector<TipInDisplay> tips_;
+  mirror::DetectorOptions detector_options_;
+  std::vector<std::unique_ptr<mirror::CameraDetector>> detectors_;
+  std::vector<mirror::DetectorStages> stages_;
+  std::unique_ptr<CalibrationSession> calib_;
+  std::vector<cv::Point3d> box_points_;
+  std::map<int, std::deque<cv::Vec3d>> trails_;
 };
 
 }  // namespace mt::gui

@@ -8,6 +8,7 @@
 #include "app/gui/app_state.h"
 #include "app/gui/backend.h"
 #include "app/gui/hand_panel.h"
+#include "engine/sim/box_clicks.h"
 #include "app/gui/panels.h"
 
 namespace mt::gui {
@@ -49,7 +50,7 @@ int RunGui(const std::string& session_dir, double max_seconds) {
   ImGuiContextScope imgui;
   // the session first: a broken one is bad input (exit 2) with or without a display
   const bool depth_session = !session_dir.empty() && ReadSessionInfo(session_dir).kind == SessionKind::kDepth;
-  std::unique_ptr<AppState> app;
+  std::unique_ptr<AppState> app, calib_app;  // calib_app: the simulated rig with the box, for calibrating
   std::unique_ptr<HandState> hand;
   if (depth_session) {
     hand = std::make_unique<HandState>(session_dir, 1);
@@ -70,8 +71,20 @@ int RunGui(const std::string& session_dir, double max_seconds) {
       hand->Update(Now());
       DrawHandPanel(*hand, ImVec2(0, 0), backend->Size());
     } else {
-      app->Update(Now());
-      DrawUi(*app, backend->Size());
+      // Calibrating the simulated rig shows it with the box on the display.
+      AppState* active = app.get();
+      if (static_cast<Layout>(app->layout) == Layout::kCalibrate && session_dir.empty()) {
+        if (!calib_app) {
+          AppOptions co;
+          co.calibration_scene = true;
+          calib_app = std::make_unique<AppState>(co);
+        }
+        active = calib_app.get();
+        active->layout = app->layout;
+      }
+      active->Update(Now());
+      DrawUi(*active, backend->Size(), static_cast<Layout>(active->layout), active->layout_camera);
+      if (active != app.get()) app->layout = active->layout, app->layout_camera = active->layout_camera;
     }
     DrawModeSwitch(backend->Size(), app != nullptr, &hand_mode);
     backend->EndFrame();
@@ -104,6 +117,33 @@ std::vector<SnapshotView> RenderSnapshots(int width, int height) {
   for (int c = 0; c < static_cast<int>(app.camera_names().size()); ++c)
     render("camera_" + app.camera_names()[c], Layout::kCamera, c);
   render("display_map", Layout::kDisplayMap, 0);
+  render("tuning", Layout::kTuning, 0);
+  render("view_3d", Layout::k3d, 0);
+  {
+    // The calibration workflow on the rig with the box: the box points of
+    // every camera clicked where the simulator says they are, the first
+    // mirror images too, then the prediction of the next one.
+    AppOptions co = o;
+    co.calibration_scene = true;
+    co.clicks_path.clear();  // a snapshot saves nothing
+    AppState cal(co);
+    cal.Seek(0);
+    CalibrationSession& s = cal.calibration_session();
+    sim::ClickOptions click_options;
+    click_options.noise_px = 0;
+    const Clicks truth = sim::SimulateClicks(cal.sim_rig(), sim::MakeSimBox48(cal.display()), click_options);
+    for (int c = 0; c < static_cast<int>(cal.camera_names().size()); ++c) {
+      const CameraClicks& t = truth.cameras.at(cal.camera_names()[c]);
+      for (int i = 0; i < s.GroupSize(ClickGroup::kPoints); ++i) s.Set(c, {ClickGroup::kPoints, i}, t.points[i]);
+      for (int i = 0; i < 6; ++i) s.Set(c, {ClickGroup::kReflections, i}, t.reflections[i]);
+    }
+    for (int i = 0; i < 2; ++i) {
+      backend.NewFrame();
+      DrawUi(cal, backend.Size(), Layout::kCalibrate, 0);
+      backend.EndFrame();
+    }
+    views.push_back({"calibrate", backend.ReadPixels()});
+  }
   // The hand tracker on the simulated depth hand, tracked over frames 30..45
   // at a fixed 30 frames/s so its smoothing and the water's ripples repeat.
   HandState hand("", 1, /*playing=*/false);

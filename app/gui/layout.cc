@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include "app/gui/panels.h"
 
 namespace mt::gui {
@@ -6,6 +8,20 @@ void DrawUi(AppState& app, ImVec2 ds, Layout layout, int camera) {
   const float bar = 62;
   DrawStatusPanel(app, ImVec2(0, 0), ImVec2(ds.x, bar));
   const ImVec2 body(ds.x, ds.y - bar);
+  app.calibrating = layout == Layout::kCalibrate;
+  if (layout == Layout::kTuning || layout == Layout::kCalibrate) {
+    // Cameras stacked on the left, the side panel on the right.
+    const float side = std::max(360.f, ds.x * 0.3f);
+    const int n = static_cast<int>(app.camera_names().size());
+    const int cols = n <= 1 ? 1 : 2, rows = (n + cols - 1) / cols;
+    const ImVec2 cell((ds.x - side) / cols, body.y / rows);
+    for (int i = 0; i < n; ++i) DrawCameraPanel(app, i, ImVec2(cell.x * (i % cols), bar + cell.y * (i / cols)), cell);
+    if (layout == Layout::kTuning)
+      DrawTuningPanel(app, ImVec2(ds.x - side, bar), ImVec2(side, body.y));
+    else
+      DrawCalibrationPanel(app, ImVec2(ds.x - side, bar), ImVec2(side, body.y));
+    return;
+  }
   switch (layout) {
     case Layout::kCamera:
       DrawCameraPanel(app, camera, ImVec2(0, bar), body);
@@ -13,7 +29,12 @@ void DrawUi(AppState& app, ImVec2 ds, Layout layout, int camera) {
     case Layout::kDisplayMap:
       DrawDisplayMapPanel(app, ImVec2(0, bar), body);
       return;
+    case Layout::k3d:
+      Draw3dPanel(app, ImVec2(0, bar), body);
+      return;
     case Layout::kOverview:
+    case Layout::kTuning:
+    case Layout::kCalibrate:
       break;
   }
   // a grid of cameras with the display map in the last cell

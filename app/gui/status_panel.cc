@@ -1,4 +1,7 @@
+#include <algorithm>
 #include <cstdio>
+#include <string>
+#include <vector>
 
 #include "app/gui/panels.h"
 
@@ -29,6 +32,23 @@ void DrawStatusPanel(AppState& app, ImVec2 pos, ImVec2 size) {
   }
   ImGui::SameLine();
   ImGui::Checkbox("ground truth", &app.show_groundtruth);
+  ImGui::SameLine();
+  // The view: overview, one camera, the display map, tuning, calibration, 3D.
+  std::vector<std::string> names = {"overview"};
+  for (const auto& c : app.camera_names()) names.push_back("camera " + c);
+  for (const char* n : {"display map", "tuning", "calibrate", "3D view"}) names.push_back(n);
+  const int ncam = static_cast<int>(app.camera_names().size());
+  int current = app.layout == 0 ? 0 : app.layout == 1 ? 1 + app.layout_camera : ncam + app.layout - 1;
+  ImGui::SetNextItemWidth(140);
+  if (ImGui::BeginCombo("view", names[std::clamp(current, 0, static_cast<int>(names.size()) - 1)].c_str())) {
+    for (int i = 0; i < static_cast<int>(names.size()); ++i)
+      if (ImGui::Selectable(names[i].c_str(), i == current)) {
+        if (i == 0) app.layout = 0;
+        else if (i <= ncam) app.layout = 1, app.layout_camera = i - 1;
+        else app.layout = i - ncam + 1;
+      }
+    ImGui::EndCombo();
+  }
   ImGui::SameLine();
   ImGui::TextDisabled("|");
   ImGui::SameLine();

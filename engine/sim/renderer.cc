@@ -152,9 +152,31 @@ cv::Vec3f MirrorRenderer::TraceStatic(const Ray& ray, int depth, double* t_hit, 
       what = 2 + static_cast<int>(i);
     }
   }
+  bool on_box = false;
+  if (const auto& box = options_.calibration_box) {
+    // The box in its own frame (turned by yaw about its centre): same ray parameter.
+    const cv::Vec3d o = box->ToBoxFrame(ray.origin);
+    const Ray local{o, box->ToBoxFrame(ray.origin + ray.dir) - o};
+    tt = IntersectAabb(local, box->solid, 1e-6, t, &n_tmp);
+    if (tt < t) {
+      t = tt;
+      const double a = box->yaw_deg * CV_PI / 180;
+      n = cv::Vec3d(std::cos(a) * n_tmp[0] - std::sin(a) * n_tmp[1], std::sin(a) * n_tmp[0] + std::cos(a) * n_tmp[1], n_tmp[2]);
+      on_box = true;
+    }
+  }
   *t_hit = t;
   if (glass_t) *glass_t = -1;
   const cv::Vec3d p = ray.origin + t * ray.dir;
+  if (on_box) {
+    // White card with a black dot at each mark.
+    const double r2 = options_.mark_radius_mm * options_.mark_radius_mm;
+    for (const auto& m : options_.calibration_box->box.points_in_display) {
+      const cv::Vec3d d = p - cv::Vec3d(m.x, m.y, m.z);
+      if (d.dot(d) <= r2) return Lambert(cv::Vec3f(0.04f, 0.04f, 0.04f), n);
+    }
+    return Lambert(cv::Vec3f(0.85f, 0.85f, 0.82f), n);
+  }
   if (what == 0) {
     // Walls: plaster with shelves, doors and posters give long vertical edges.
     cv::Vec3f c(0.55f, 0.6f, 0.62f);

@@ -12,6 +12,9 @@
 
 #include <opencv2/core.hpp>
 
+#include <optional>
+
+#include "engine/sim/box_clicks.h"
 #include "engine/sim/rig.h"
 #include "engine/sim/scene.h"
 
@@ -22,6 +25,10 @@ struct RenderOptions {
   double blur_sigma_px = 0.7;   // optics; 0 = none
   int clutter_items = 7;        // boxes standing on the table around the display
   uint64_t seed = 1;
+  // The calibration box standing on the display (white, a black dot at each
+  // mark), for the calibration workflow; none by default.
+  std::optional<SimBox> calibration_box;
+  double mark_radius_mm = 3.0;
   void Check() const;
 };
 

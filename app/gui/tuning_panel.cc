@@ -1,0 +1,97 @@
+#include <cstdio>
+
+#include "app/gui/panels.h"
+#include "engine/core/error.h"
+#include "engine/pipeline/settings.h"
+
+namespace mt::gui {
+
+void DrawTuningPanel(AppState& app, ImVec2 pos, ImVec2 size) {
+  ImGui::SetNextWindowPos(pos);
+  ImGui::SetNextWindowSize(size);
+  ImGui::Begin("Tuning", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  if (app.has_groundtruth()) {
+    const mirror::DetectionScore s = app.FrameScore();
+    ImGui::Text("this frame: recall %.2f  precision %.2f  (%d of %d tips, %d detections)", s.Recall(), s.Precision(), s.matched,
+                s.truths, s.detections);
+  }
+  // Overlays of every stage.
+  StageOverlays& o = app.overlays;
+  ImGui::Checkbox("interest", &o.interest);
+  ImGui::SameLine();
+  ImGui::Checkbox("edges", &o.edges);
+  ImGui::SameLine();
+  ImGui::Checkbox("regions", &o.regions);
+  ImGui::SameLine();
+  ImGui::Checkbox("lines", &o.lines);
+  ImGui::Checkbox("joins", &o.joins);
+  ImGui::SameLine();
+  ImGui::Checkbox("pairs", &o.pairs);
+  ImGui::SameLine();
+  ImGui::Checkbox("windows", &o.windows);
+  ImGui::SameLine();
+  ImGui::Checkbox("canny", &o.canny);
+  ImGui::SameLine();
+  ImGui::Checkbox("tips", &o.tips);
+  // Per camera: stage counts and times.
+  for (size_t c = 0; c < app.camera_names().size(); ++c) {
+    const auto& st = app.stages(static_cast<int>(c));
+    ImGui::TextDisabled("%s: regions %zu lines %zu pairs %zu fingers %zu tips %zu", app.camera_names()[c].c_str(),
+                        st.low_regions.size(), st.low_joined.size(), st.low_pairs.size(), st.low_fingers.size(), st.detections.size());
+    if (app.show_timings()) {
+      ImGui::SameLine();
+      ImGui::TextDisabled(" %.2f ms", st.total_ms);
+    }
+  }
+  ImGui::Separator();
+  // A slider per threshold, from the engine's option table.
+  mirror::DetectorOptions opts = app.detector_options();
+  bool changed = false;
+  ImGui::PushItemWidth(size.x * 0.42f);
+  for (const auto& info : mirror::DetectorOptionTable()) {
+    float v = static_cast<float>(opts.*info.field);
+    if (ImGui::SliderFloat(info.name, &v, static_cast<float>(info.min), static_cast<float>(info.max), "%.3g")) {
+      opts.*info.field = v;
+      changed = true;
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s (%s)", info.meaning, info.unit);
+    app.slider_rects[info.name] = {ImGui::GetItemRectMin(), ImGui::GetItemRectMax()};
+  }
+  ImGui::PopItemWidth();
+  if (changed) {
+    try {
+      app.SetDetectorOptions(opts);
+      app.tuning_message.clear();
+    } catch (const std::invalid_argument& e) {
+      app.tuning_message = e.what();
+    }
+  }
+  if (ImGui::Button("Reset to defaults")) app.SetDetectorOptions(mirror::DetectorOptions{});
+  ImGui::InputText("##settings", app.settings_path, sizeof app.settings_path);
+  ImGui::SameLine();
+  if (ImGui::Button("Save")) {
+    try {
+      pipeline::Settings s = app.settings;
+      s.detector = app.detector_options();
+      pipeline::WriteSettings(app.settings_path, s);
+      app.settings = s;
+      app.tuning_message = std::string("saved ") + app.settings_path;
+    } catch (const std::exception& e) {
+      app.tuning_message = e.what();
+    }
+  }
+  ImGui::SameLine();
+  if (ImGui::Button("Load")) {
+    try {
+      app.settings = pipeline::ReadSettings(app.settings_path);
+      app.SetDetectorOptions(app.settings.detector);
+      app.tuning_message = std::string("loaded ") + app.settings_path;
+    } catch (const std::exception& e) {
+      app.tuning_message = e.what();
+    }
+  }
+  if (!app.tuning_message.empty()) ImGui::TextWrapped("%s", app.tuning_message.c_str());
+  ImGui::End();
+}
+
+}  // namespace mt::gui

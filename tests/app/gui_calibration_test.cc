@@ -1,0 +1,201 @@
+// The GUI driven offscreen with synthetic mouse and keyboard input: the
+// 48-point calibration clicked in every pane and solved; a threshold slider
+// moved on the paused frame.
+#include <algorithm>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <imgui.h>
+
+#include "app/gui/app_state.h"
+#include "app/gui/backend.h"
+#include "app/gui/panels.h"
+#include "engine/io/calibration_file.h"
+#include "engine/io/clicks_file.h"
+#include "engine/sim/box_clicks.h"
+#include "engine/stereo/triangulate.h"
+#include "tests/support/temp_dir.h"
+
+namespace mt::gui {
+namespace {
+
+struct Gui {
+  Gui() {
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;
+    io.KeyMap[ImGuiKey_Delete] = 1;  // the offscreen backend maps no keys: give the ones we press
+    io.KeyMap[ImGuiKey_Enter] = 2;
+    backend = std::make_unique<OffscreenBackend>(1280, 800);
+  }
+  ~Gui() {
+    backend.reset();
+    ImGui::DestroyContext();
+  }
+  // One UI frame with the mouse at `mouse`, the left button `down`, and
+  // optionally a key held.
+  void Frame(AppState& app, Layout layout, ImVec2 mouse, bool down, int key = -1) {
+    ImGuiIO& io = ImGui::GetIO();
+    io.MousePos = mouse;
+    io.MouseDown[0] = down;
+    for (int k = 0; k < 4; ++k) io.KeysDown[k] = k == key;
+    backend->NewFrame();
+    DrawUi(app, backend->Size(), layout, 0);
+    backend->EndFrame();
+  }
+  void Click(AppState& app, Layout layout, ImVec2 at) {
+    Frame(app, layout, at, false);
+    Frame(app, layout, at, true);
+    Frame(app, layout, at, false);
+  }
+  std::unique_ptr<OffscreenBackend> backend;
+};
+
+TEST(GuiCalibration, ClickEveryPointInEveryPaneThenSolve) {
+  const auto dir = testing::TempDir();
+  AppOptions o;
+  o.calibration_scene = true;
+  o.playing = false;
+  o.background_fetch = false;
+  o.show_timings = false;
+  o.clicks_path = (dir / "clicks.json").string();
+  o.calibration_path = (dir / "calibration.yaml").string();
+  Gui gui;
+  AppState app(o);
+  app.Seek(0);
+  const Layout L = Layout::kCalibrate;
+  gui.Frame(app, L, ImVec2(-1, -1), false);
+  gui.Frame(app, L, ImVec2(-1, -1), false);
+  // Where the simulator says each point is (what a careful user sees).
+  sim::ClickOptions co;
+  co.noise_px = 0;
+  const sim::SimBox box = sim::MakeSimBox48(app.display());
+  Clicks truth = sim::SimulateClicks(app.sim_rig(), box, co);
+  // A careful user leaves out marks on a face seen nearly edge-on (more than
+  // 70 deg off its normal): their dots smear into slivers a pixel or two apart.
+  for (size_t c = 0; c < app.sim_rig().cameras.size(); ++c) {
+    const CameraModel& cm = app.sim_rig().cameras[c];
+    CameraClicks& t = truth.cameras.at(cm.name);
+    for (size_t i = 0; i < box.box.points_in_display.size(); ++i) {
+      const cv::Point3d& p = box.box.points_in_display[i];
+      cv::Vec3d view = cm.CenterInDisplay() - cv::Vec3d(p.x, p.y, p.z);
+      view /= cv::norm(view);
+      if (view.dot(box.normals[i]) < std::cos(70 * CV_PI / 180)) t.points[i].reset(), t.reflections[i].reset();
+    }
+  }
+  CalibrationSession& s = app.calibration_session();
+  for (int c = 0; c < static_cast<int>(app.camera_names().size()); ++c) {
+    const CameraClicks& t = truth.cameras.at(app.camera_names()[c]);
+    while (auto next = s.Next(c)) {
+      const std::vector<std::optional<cv::Point2d>>& list =
+          next->group == ClickGroup::kPoints ? t.points : next->group == ClickGroup::kReflections ? t.reflections : t.display_corners;
+      const auto& p = list[next->index];
+      const widgets::ImageView& v = app.last_views[c];
+      if (p) {
+        gui.Click(app, L, v.ToScreen(ImVec2(static_cast<float>(p->x), static_cast<float>(p->y))));
+
+      } else {
+        // Not visible in this camera: the Delete key over its pane.
+        const ImVec2 inside((v.view_min.x + v.view_max.x) / 2, (v.view_min.y + v.view_max.y) / 2);
+        gui.Frame(app, L, inside, false, 1);
+        gui.Frame(app, L, inside, false);
+      }
+      ASSERT_NE(s.Next(c).has_value() && s.Next(c)->group == next->group && s.Next(c)->index == next->index, true)
+          << "the click did not take: " << s.LabelOf(next->group, next->index) << " in " << app.camera_names()[c];
+    }
+  }
+  // Solve with the button.
+  const ImVec2 solve((app.solve_button_min.x + app.solve_button_max.x) / 2, (app.solve_button_min.y + app.solve_button_max.y) / 2);
+  gui.Click(app, L, solve);
+  ASSERT_TRUE(s.result().has_value());
+  ASSERT_TRUE(s.result()->ok) << s.result()->reason;
+
+  // The autosaved clicks: every visible point clicked within 0.5 px of the
+  // truth (the click snapped to the dot's centre), the invisible ones null.
+  const Clicks saved = ReadClicksFile(o.clicks_path, 48);
+  std::vector<double> point_err, refl_err;
+  for (const auto& [name, t] : truth.cameras) {
+    const CameraClicks& got = saved.cameras.at(name);
+    for (int i = 0; i < 48; ++i) {
+      ASSERT_EQ(got.points[i].has_value(), t.points[i].has_value()) << name << " point " << i;
+      ASSERT_EQ(got.reflections[i].has_value(), t.reflections[i].has_value()) << name << " reflection " << i;
+      if (t.points[i]) point_err.push_back(cv::norm(*got.points[i] - *t.points[i]));
+      if (t.reflections[i]) refl_err.push_back(cv::norm(*got.reflections[i] - *t.reflections[i]));
+    }
+  }
+  auto quantile = [](std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    return v[static_cast<size_t>(q * (v.size() - 1))];
+  };
+  std::printf("clicked %zu points (median %.2f px, 95%% %.2f px from the truth) and %zu reflections (median %.2f, 95%% %.2f px)\n",
+              point_err.size(), quantile(point_err, 0.5), quantile(point_err, 0.95), refl_err.size(), quantile(refl_err, 0.5),
+              quantile(refl_err, 0.95));
+  EXPECT_GE(point_err.size(), 30u);  // about one face per camera once edge-on ones are left out
+  EXPECT_GE(refl_err.size(), 30u);
+  // Clicks snap to the dot's centre: the mouse position alone is off by the
+  // screen's 1.5 image pixels per screen pixel.
+  EXPECT_LT(quantile(point_err, 0.5), 0.3);
+  EXPECT_LT(quantile(point_err, 0.95), 1.0);
+  EXPECT_LT(quantile(refl_err, 0.5), 0.5);
+  // The calibration file: it triangulates the display volume to a few mm.
+  const Calibration cal = ReadCalibrationFile(o.calibration_path);
+  ASSERT_EQ(cal.cameras.size(), 3u);
+  double s2 = 0;
+  int m = 0;
+  for (double x = 60; x < 500; x += 90)
+    for (double y = 40; y < 300; y += 70)
+      for (double z : {0.0, 20.0}) {
+        std::vector<stereo::Observation> obs;
+        for (size_t c = 0; c < app.sim_rig().cameras.size(); ++c) {
+          const CameraModel& tm = app.sim_rig().cameras[c];
+          if (tm.ToCamera({x, y, z})[2] < 1) continue;
+          const cv::Point2d px = tm.Project(cv::Point3d(x, y, z));
+          if (tm.InImage(px)) obs.push_back({&cal.Find(tm.name)->model, px});
+        }
+        if (obs.size() < 2) continue;
+        const auto t3 = stereo::Triangulate(obs);
+        ASSERT_TRUE(t3);
+        s2 += std::pow(cv::norm(cv::Vec3d(t3->point_in_display - cv::Point3d(x, y, z))), 2);
+        ++m;
+      }
+  const double rms = std::sqrt(s2 / m);
+  std::printf("GUI-clicked calibration: triangulation RMS %.2f mm over %d points\n", rms, m);
+  EXPECT_LT(rms, 3.0);
+}
+
+TEST(GuiTuning, MovingASliderChangesTheDetectionsOnThePausedFrame) {
+  AppOptions o;
+  o.playing = false;
+  o.background_fetch = false;
+  o.show_timings = false;
+  Gui gui;
+  AppState app(o);
+  app.Seek(45);
+  const Layout L = Layout::kTuning;
+  gui.Frame(app, L, ImVec2(-1, -1), false);
+  gui.Frame(app, L, ImVec2(-1, -1), false);
+  auto count = [&] {
+    size_t n = 0;
+    for (int c = 0; c < 3; ++c) n += app.stages(c).low_joined.size() * 1000 + app.stages(c).detections.size();
+    return n;
+  };
+  const size_t before = count();
+  const double edge_before = app.detector_options().edge_min_grey_per_px;
+  ASSERT_TRUE(app.slider_rects.count("edge_min_grey_per_px"));
+  const auto [a, b] = app.slider_rects["edge_min_grey_per_px"];
+  // Drag the slider from its knob towards the right end.
+  const float y = (a.y + b.y) / 2;
+  const float knob = a.x + static_cast<float>((edge_before - 1) / (255 - 1)) * (b.x - a.x);
+  gui.Frame(app, L, ImVec2(knob, y), false);
+  gui.Frame(app, L, ImVec2(knob, y), true);
+  gui.Frame(app, L, ImVec2(a.x + 0.3f * (b.x - a.x), y), true);
+  gui.Frame(app, L, ImVec2(a.x + 0.3f * (b.x - a.x), y), false);
+  EXPECT_GT(app.detector_options().edge_min_grey_per_px, edge_before + 20);
+  EXPECT_EQ(app.frame_index(), 45);  // still the paused frame
+  EXPECT_NE(count(), before);        // and what it shows changed
+  EXPECT_LT(count(), before);        // fewer edges at a higher threshold
+}
+
+}  // namespace
+}  // namespace mt::gui
