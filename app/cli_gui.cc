@@ -33,12 +33,14 @@ void AddGuiCommands(CLI::App& app, int& exit_code) {
   struct GuiArgs {
     std::string session;
     double seconds = 0;
+    std::vector<int> devices;
   };
   auto g = std::make_shared<GuiArgs>();
   CLI::App* gui = app.add_subcommand("gui", "The interactive tool; with no SESSION it runs the built-in simulated rig");
   gui->add_option("SESSION", g->session, "Session directory to open")->check(CLI::ExistingDirectory);
   gui->add_option("--seconds", g->seconds, "Close after this many seconds (0 = run until closed)");
-  gui->callback([g, &exit_code] { exit_code = Guarded([&] { return gui::RunGui(g->session, g->seconds); }); });
+  gui->add_option("--devices", g->devices, "Live webcams /dev/videoN instead of a session (record from the status bar)");
+  gui->callback([g, &exit_code] { exit_code = Guarded([&] { return gui::RunGui(g->session, g->seconds, g->devices); }); });
 
   struct SnapArgs {
     std::string out;

@@ -9,7 +9,13 @@
 namespace mt::gui {
 
 AppState::AppState(const AppOptions& o) : options_(o), playing_(o.playing) {
-  if (o.session_dir.empty()) {
+  if (!o.devices.empty()) {
+    std::vector<LiveCameraOptions> cams;
+    for (int d : o.devices) cams.push_back({d});
+    source_ = std::make_unique<LiveCameraSource>(cams);  // a camera that does not open: InputError
+    live_ = true;
+    source_label_ = "live cameras";
+  } else if (o.session_dir.empty()) {
     sim::SimSourceOptions so;
     so.seed = o.seed;
     if (o.calibration_scene) {
@@ -44,7 +50,7 @@ AppState::AppState(const AppOptions& o) : options_(o), playing_(o.playing) {
       if (const CameraCalibration* c = calibration_->Find(name)) g.emplace(c->model, display_);
     detectors_.push_back(std::make_unique<mirror::CameraDetector>(detector_options_, g));
   }
-  if (o.background_fetch) pump_ = std::make_unique<FramePump>(source_.get());
+  if (o.background_fetch && !live_) pump_ = std::make_unique<FramePump>(source_.get());
   if (!o.defer_textures) Seek(0);
 }
 
@@ -54,7 +60,10 @@ double AppState::fetch_ms() const { return pump_ ? pump_->last_fetch_ms() : sync
 
 void AppState::Seek(int index) {
   const int n = frame_count();
-  if (n <= 0) return;
+  if (n <= 0) {
+    if (live_ && !options_.defer_textures) Update(0);
+    return;
+  }
   index = ((index % n) + n) % n;
   if (pump_) {
     pump_->Request(index);
@@ -70,7 +79,40 @@ void AppState::Seek(int index) {
   }
 }
 
+void AppState::StartRecording(const std::string& dir) {
+  try {
+    recorder_ = std::make_unique<SessionRecorder>(dir, camera_names_, fps(), display_);
+    record_message = "recording to " + dir;
+  } catch (const std::exception& e) {
+    record_message = e.what();
+  }
+}
+
+void AppState::StopRecording() {
+  if (!recorder_) return;
+  recorder_->Close(calibration_ ? &*calibration_ : nullptr);
+  record_message = "recorded " + std::to_string(recorder_->frames()) + " frame sets";
+  recorder_.reset();
+}
+
+int AppState::recorded_frames() const { return recorder_ ? recorder_->frames() : 0; }
+
 void AppState::Update(double now_s) {
+  if (live_) {
+    // Live: the newest grouped set each UI frame (the capture threads wait for nobody).
+    if (!playing_) return;
+    if (auto set = source_->Next()) {
+      set->index = frame_index_ + 1;
+      if (last_shown_s_ >= 0) {
+        const double dt = now_s - last_shown_s_;
+        display_fps_ = display_fps_ == 0 ? 1.0 / std::max(dt, 1e-6) : 0.9 * display_fps_ + 0.1 / std::max(dt, 1e-6);
+      }
+      last_shown_s_ = now_s;
+      if (recorder_) recorder_->Write(*set);
+      Show(std::move(*set));
+    }
+    return;
+  }
   const double period = 1.0 / fps();
   if (pump_) {
     // A playback clock, not "one period after the last frame shown": the GUI

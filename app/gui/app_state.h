@@ -16,6 +16,7 @@
 #include <deque>
 #include <map>
 #include "engine/io/calibration_file.h"
+#include "engine/io/recorder.h"
 #include "engine/io/session.h"
 #include "engine/sim/sim_source.h"
 #include "widgets/image_view.h"
@@ -33,6 +34,7 @@ struct AppOptions {
   // The simulated rig with the calibration box on the display and no hands:
   // the scene of the calibration workflow.
   bool calibration_scene = false;
+  std::vector<int> devices;     // live webcams (/dev/videoN) instead of a session or the simulator
   std::string clicks_path = "clicks.json";            // autosaved while clicking
   std::string calibration_path = "calibration.yaml";  // written by Solve
 };
@@ -121,6 +123,14 @@ class AppState {
   // 3D view orbit
   float view_yaw_deg = -30, view_pitch_deg = 35, view_distance_mm = 900;
   const AppOptions& options() const { return options_; }
+  // Live cameras: recording every shown frame set to a session directory.
+  bool live() const { return live_; }
+  bool recording() const { return recorder_ != nullptr; }
+  void StartRecording(const std::string& dir);
+  void StopRecording();
+  int recorded_frames() const;
+  std::string record_message;
+  char record_dir[256] = "recorded_session";
   // The current frame's image of one camera (empty when it failed).
   const cv::Mat& image(int cam) const;
 
@@ -154,6 +164,8 @@ class AppState {
   std::vector<mirror::DetectorStages> stages_;
   std::unique_ptr<CalibrationSession> calib_;
   std::vector<cv::Point3d> box_points_;
+  bool live_ = false;
+  std::unique_ptr<SessionRecorder> recorder_;
   std::map<int, std::deque<cv::Vec3d>> trails_;
 };
 

@@ -1,6 +1,8 @@
 #include "app/gui/gui_main.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <iostream>
 
 #include <imgui.h>
@@ -46,7 +48,7 @@ void DrawModeSwitch(ImVec2 ds, bool mirror_available, bool* hand_mode) {
 
 }  // namespace
 
-int RunGui(const std::string& session_dir, double max_seconds) {
+int RunGui(const std::string& session_dir, double max_seconds, const std::vector<int>& devices) {
   ImGuiContextScope imgui;
   // the session first: a broken one is bad input (exit 2) with or without a display
   const bool depth_session = !session_dir.empty() && ReadSessionInfo(session_dir).kind == SessionKind::kDepth;
@@ -57,6 +59,7 @@ int RunGui(const std::string& session_dir, double max_seconds) {
   } else {
     AppOptions o;
     o.session_dir = session_dir;
+    o.devices = devices;
     o.defer_textures = true;
     app = std::make_unique<AppState>(o);
   }
@@ -65,6 +68,8 @@ int RunGui(const std::string& session_dir, double max_seconds) {
   if (app) app->Seek(0);
   if (hand) hand->Seek(0);
   const double t0 = Now();
+  std::vector<double> frame_ms;
+  double last = t0;
   while (backend->NewFrame()) {
     if (hand_mode) {
       if (!hand) hand = std::make_unique<HandState>("", 1), hand->Seek(0);
@@ -88,8 +93,19 @@ int RunGui(const std::string& session_dir, double max_seconds) {
     }
     DrawModeSwitch(backend->Size(), app != nullptr, &hand_mode);
     backend->EndFrame();
-    if (max_seconds > 0 && Now() - t0 > max_seconds) break;
+    const double now = Now();
+    frame_ms.push_back(1000 * (now - last));
+    last = now;
+    if (max_seconds > 0 && now - t0 > max_seconds) break;
   }
+  if (app && app->recording()) app->StopRecording();
+  // The UI's frame time (the first frames build fonts and textures: skipped).
+  std::vector<double> steady(frame_ms.begin() + std::min<size_t>(frame_ms.size(), 10), frame_ms.end());
+  std::sort(steady.begin(), steady.end());
+  double mean = 0;
+  for (double v : steady) mean += v / std::max<size_t>(1, steady.size());
+  std::printf("{\"command\":\"gui\",\"ui_frames\":%zu,\"ui_frame_ms_mean\":%.2f,\"ui_frame_ms_p95\":%.2f,\"seconds\":%.1f}\n",
+              frame_ms.size(), mean, steady.empty() ? 0.0 : steady[steady.size() * 95 / 100], Now() - t0);
   return 0;
 }
 

@@ -8,7 +8,9 @@ namespace mt::gui {
 
 // The interactive tool in a window. session_dir empty: the simulated rig.
 // max_seconds > 0 closes it after that long (for smoke tests under Xvfb).
-int RunGui(const std::string& session_dir, double max_seconds = 0);
+// devices: live webcams instead (a camera that does not open is bad input).
+// Prints one JSON line at exit: UI frames drawn and their frame time.
+int RunGui(const std::string& session_dir, double max_seconds = 0, const std::vector<int>& devices = {});
 
 struct SnapshotView {
   std::string name;  // file stem, e.g. "overview"

@@ -24,11 +24,28 @@ void DrawStatusPanel(AppState& app, ImVec2 pos, ImVec2 size) {
     app.Step(1);
   }
   ImGui::SameLine();
-  int frame = app.frame_index();
-  ImGui::SetNextItemWidth(320);
-  if (ImGui::SliderInt("frame", &frame, 0, std::max(0, app.frame_count() - 1))) {
-    app.SetPlaying(false);
-    app.Seek(frame);
+  if (app.live()) {
+    // Live cameras: record what is shown to a session directory.
+    ImGui::SetNextItemWidth(180);
+    ImGui::InputText("##recdir", app.record_dir, sizeof app.record_dir);
+    ImGui::SameLine();
+    if (!app.recording() ? ImGui::Button("Record") : ImGui::Button("Stop")) {
+      if (app.recording())
+        app.StopRecording();
+      else
+        app.StartRecording(app.record_dir);
+    }
+    if (app.recording()) {
+      ImGui::SameLine();
+      ImGui::TextColored(ImVec4(1, 0.3f, 0.3f, 1), "REC %d", app.recorded_frames());
+    }
+  } else {
+    int frame = app.frame_index();
+    ImGui::SetNextItemWidth(320);
+    if (ImGui::SliderInt("frame", &frame, 0, std::max(0, app.frame_count() - 1))) {
+      app.SetPlaying(false);
+      app.Seek(frame);
+    }
   }
   ImGui::SameLine();
   ImGui::Checkbox("ground truth", &app.show_groundtruth);
@@ -58,6 +75,10 @@ void DrawStatusPanel(AppState& app, ImVec2 pos, ImVec2 size) {
                 app.display_fps(), app.fetch_ms(), app.dropped_frames(), ImGui::GetIO().Framerate);
   else
     ImGui::Text("source %.0f frames/s  frame %d of %d", app.fps(), app.frame_index(), app.frame_count());
+  if (!app.record_message.empty()) {
+    ImGui::SameLine();
+    ImGui::TextDisabled("%s", app.record_message.c_str());
+  }
   // cameras that failed on this frame
   const FrameSet& cur = app.current();
   for (size_t c = 0; c < cur.frames.size(); ++c) {
