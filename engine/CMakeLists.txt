@@ -31,7 +31,7 @@ mt_add_library(mt_calib
   DEPS mt_io Ceres::ceres opencv_calib3d)
 
 mt_add_library(mt_stereo
-  SOURCES stereo/triangulate.cc
+  SOURCES stereo/triangulate.cc stereo/correspondence.cc
   DEPS mt_core)
 
 mt_add_library(mt_mirror
@@ -47,3 +47,7 @@ mt_add_library(mt_hand
 mt_add_library(mt_pipeline
   SOURCES pipeline/settings.cc
   DEPS mt_mirror mt_hand)
+
+mt_add_library(mt_track
+  SOURCES track/tracker.cc
+  DEPS mt_stereo)

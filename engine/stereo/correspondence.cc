@@ -1,0 +1,191 @@
+#include "engine/stereo/correspondence.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <set>
+#include <stdexcept>
+
+#include "engine/stereo/triangulate.h"
+
+namespace mt::stereo {
+
+void CorrespondenceOptions::Check() const {
+  if (!(cell_mm > 0) || !(max_height_mm > min_height_mm) || !(max_ray_gap_mm > 0) || !(max_reprojection_px > 0) ||
+      display_margin_mm < 0 || history_gate_mm < 0)
+    throw std::invalid_argument("correspondence options: sizes must be positive and max_height above min_height");
+}
+
+namespace {
+
+struct Ray {
+  cv::Vec3d origin, dir;
+  std::set<long> cells;  // grid cells it crosses inside the display volume
+};
+
+long CellKey(int ix, int iy) { return (static_cast<long>(ix) << 20) ^ (iy & 0xFFFFF); }
+
+// The cells a ray passes through between the volume's floor and ceiling.
+std::set<long> CellsOf(const Ray& r, const DisplayGeometry& d, const CorrespondenceOptions& o) {
+  std::set<long> out;
+  if (std::abs(r.dir[2]) < 1e-9) return out;
+  const double t0 = (o.max_height_mm - r.origin[2]) / r.dir[2], t1 = (o.min_height_mm - r.origin[2]) / r.dir[2];
+  const double ta = std::max(0.0, std::min(t0, t1)), tb = std::max(t0, t1);
+  if (tb <= ta) return out;
+  const double step = 0.5 * o.cell_mm;
+  const double len = (tb - ta);  // dir is unit
+  for (double t = ta; t <= tb + 1e-9; t += std::max(step, len / 400)) {
+    const cv::Vec3d p = r.origin + t * r.dir;
+    if (!d.Contains(p[0], p[1], o.display_margin_mm)) continue;
+    out.insert(CellKey(static_cast<int>(std::floor(p[0] / o.cell_mm)), static_cast<int>(std::floor(p[1] / o.cell_mm))));
+  }
+  return out;
+}
+
+bool Closest(const Ray& a, const Ray& b, cv::Vec3d* mid, double* gap) {
+  const double A = a.dir.dot(a.dir), B = a.dir.dot(b.dir), C = b.dir.dot(b.dir);
+  const cv::Vec3d w = a.origin - b.origin;
+  const double D = a.dir.dot(w), E = b.dir.dot(w), den = A * C - B * B;
+  if (den < 1e-12) return false;
+  const double s = (B * E - C * D) / den, t = (A * E - B * D) / den;
+  if (s <= 0 || t <= 0) return false;
+  const cv::Vec3d p = a.origin + s * a.dir, q = b.origin + t * b.dir;
+  *mid = 0.5 * (p + q);
+  *gap = cv::norm(p - q);
+  return true;
+}
+
+}  // namespace
+
+std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cams,
+                                    const std::vector<std::vector<ViewDetection>>& det, const DisplayGeometry& display,
+                                    const std::vector<cv::Point3d>& predicted, const CorrespondenceOptions& o) {
+  const int nc = static_cast<int>(cams.size());
+  std::vector<std::vector<Ray>> rays(nc);
+  for (int c = 0; c < nc; ++c)
+    for (const auto& d : det[c]) {
+      Ray r{cams[c]->CenterInDisplay(), cams[c]->RayInDisplay(d.px), {}};
+      r.cells = CellsOf(r, display, o);
+      rays[c].push_back(std::move(r));
+    }
+  auto in_volume = [&](const cv::Vec3d& p) {
+    return p[2] >= o.min_height_mm && p[2] <= o.max_height_mm && display.Contains(p[0], p[1], o.display_margin_mm);
+  };
+  // Pair hypotheses, extended by every other camera that sees the point.
+  std::vector<Fingertip3d> hyps;
+  std::set<std::vector<int>> seen;
+  for (int a = 0; a < nc; ++a)
+    for (int b = a + 1; b < nc; ++b)
+      for (size_t i = 0; i < rays[a].size(); ++i)
+        for (size_t j = 0; j < rays[b].size(); ++j) {
+          // Grid cells: no common cell, no meeting.
+          bool common = false;
+          for (long k : rays[a][i].cells)
+            if (rays[b][j].cells.count(k)) {
+              common = true;
+              break;
+            }
+          if (!common) continue;
+          cv::Vec3d mid;
+          double gap;
+          if (!Closest(rays[a][i], rays[b][j], &mid, &gap) || gap > o.max_ray_gap_mm || !in_volume(mid)) continue;
+          std::vector<int> idx(nc, -1);
+          idx[a] = static_cast<int>(i);
+          idx[b] = static_cast<int>(j);
+          // Agreement of all pairs: add the other cameras' nearest detection.
+          for (int c = 0; c < nc; ++c) {
+            if (c == a || c == b || cams[c]->ToCamera({mid[0], mid[1], mid[2]})[2] <= 0) continue;
+            const cv::Point2d q = cams[c]->Project(cv::Point3d(mid[0], mid[1], mid[2]));
+            double best = 2 * o.max_reprojection_px;
+            for (size_t k = 0; k < det[c].size(); ++k)
+              if (cv::norm(det[c][k].px - q) < best) best = cv::norm(det[c][k].px - q), idx[c] = static_cast<int>(k);
+          }
+          if (!seen.insert(idx).second) continue;
+          std::vector<Observation> obs;
+          for (int c = 0; c < nc; ++c)
+            if (idx[c] >= 0) obs.push_back({cams[c], det[c][idx[c]].px});
+          const auto t = Triangulate(obs, 2);
+          if (!t || t->rms_px > o.max_reprojection_px) continue;
+          const cv::Point3d& p = t->point_in_display;
+          if (!in_volume({p.x, p.y, p.z})) continue;  // out-of-bounds depth
+          Fingertip3d h;
+          h.point_in_display = p;
+          h.detection = idx;
+          h.views = static_cast<int>(obs.size());
+          h.rms_px = t->rms_px;
+          double history = 1.0;
+          for (const auto& pr : predicted) history = std::min(history, cv::norm(cv::Vec3d(p - pr)) / std::max(1e-9, o.history_gate_mm));
+          // Lower is better: reprojection, fewer views, far from every track.
+          h.cost = t->rms_px / o.max_reprojection_px - 0.6 * (h.views - 2) + 0.5 * history;
+          hyps.push_back(std::move(h));
+        }
+  // One assignment: the set of hypotheses sharing no detection that
+  // maximises the total benefit (1.5 - cost), by branch and bound over the
+  // cheapest ones.
+  std::sort(hyps.begin(), hyps.end(), [](const Fingertip3d& x, const Fingertip3d& y) { return x.cost < y.cost; });
+  if (hyps.size() > 28) hyps.resize(28);
+  const int nh = static_cast<int>(hyps.size());
+  std::vector<double> benefit(nh);
+  for (int h = 0; h < nh; ++h) benefit[h] = std::max(0.0, 1.5 - hyps[h].cost);
+  std::vector<double> suffix(nh + 1, 0.0);
+  for (int h = nh - 1; h >= 0; --h) suffix[h] = suffix[h + 1] + benefit[h];
+  std::vector<std::vector<char>> used(nc);
+  for (int c = 0; c < nc; ++c) used[c].assign(det[c].size(), 0);
+  std::vector<int> chosen, best_set;
+  double best_total = -1;
+  std::function<void(int, double)> search = [&](int h, double total) {
+    if (total > best_total) best_total = total, best_set = chosen;
+    if (h >= nh || total + suffix[h] <= best_total) return;
+    // Take h if it conflicts with nothing taken.
+    bool free = benefit[h] > 0;
+    for (int c = 0; c < nc && free; ++c)
+      if (hyps[h].detection[c] >= 0 && used[c][hyps[h].detection[c]]) free = false;
+    if (free) {
+      for (int c = 0; c < nc; ++c)
+        if (hyps[h].detection[c] >= 0) used[c][hyps[h].detection[c]] = 1;
+      chosen.push_back(h);
+      search(h + 1, total + benefit[h]);
+      chosen.pop_back();
+      for (int c = 0; c < nc; ++c)
+        if (hyps[h].detection[c] >= 0) used[c][hyps[h].detection[c]] = 0;
+    }
+    search(h + 1, total);
+  };
+  search(0, 0.0);
+  std::vector<Fingertip3d> out;
+  for (int h : best_set) out.push_back(hyps[h]);
+  // The finger's 3D direction: each view's image direction spans a plane
+  // with its camera centre; two planes cross along the finger.
+  for (auto& f : out) {
+    std::vector<cv::Vec3d> normals;
+    for (int c = 0; c < nc; ++c) {
+      if (f.detection[c] < 0) continue;
+      const ViewDetection& d = det[c][f.detection[c]];
+      const double a = d.yaw_deg * CV_PI / 180;
+      const cv::Vec3d r1 = cams[c]->RayInDisplay(d.px);
+      const cv::Vec3d r0 = cams[c]->RayInDisplay(d.px - 20.0 * cv::Point2d(std::cos(a), std::sin(a)));  // towards the knuckle
+      cv::Vec3d n = r0.cross(r1);
+      if (cv::norm(n) > 1e-9) normals.push_back(n / cv::norm(n));
+    }
+    if (normals.size() < 2) continue;
+    cv::Vec3d dir = normals[0].cross(normals[1]);
+    if (cv::norm(dir) < 0.05) continue;  // planes nearly parallel: no direction
+    dir /= cv::norm(dir);
+    // Knuckle to tip: in the first view, the knuckle (the tip minus dir)
+    // must lie where that camera saw the finger come from.
+    for (int c = 0; c < nc; ++c) {
+      if (f.detection[c] < 0) continue;
+      const ViewDetection& d = det[c][f.detection[c]];
+      const cv::Point3d& p = f.point_in_display;
+      const cv::Point2d k = cams[c]->Project(cv::Point3d(p.x - 30 * dir[0], p.y - 30 * dir[1], p.z - 30 * dir[2]));
+      const cv::Point2d back = k - d.px;
+      const double a = d.yaw_deg * CV_PI / 180;
+      if (back.x * std::cos(a) + back.y * std::sin(a) > 0) dir = -dir;  // the knuckle lay ahead of the tip: flip
+      break;
+    }
+    f.direction = dir;
+  }
+  return out;
+}
+
+}  // namespace mt::stereo

@@ -1,0 +1,60 @@
+#pragma once
+// Which detection in one camera is which in another: every camera pair's
+// detections are triangulated, and the four published cues decide together,
+// as one assignment per frame:
+//   - display grid cells: two rays can only meet if they pass through a
+//     common cell of a grid over the display volume (a cheap first cut);
+//   - depth hypotheses outside the display volume (beside the display, under
+//     the glass, too high) are rejected;
+//   - agreement of all camera pairs: a hypothesis gathers the detections of
+//     the other cameras that see it, and its cost falls with each;
+//   - trajectory history: hypotheses near a track's predicted position cost
+//     less.
+// The non-conflicting set of hypotheses (each detection used once) with the
+// lowest total cost is found exactly (branch and bound).
+
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "engine/core/camera.h"
+#include "engine/core/display.h"
+
+namespace mt::stereo {
+
+struct ViewDetection {
+  cv::Point2d px;          // where the camera sees the tip
+  double yaw_deg = 0;      // image direction knuckle to tip
+  double score = 1;
+};
+
+struct CorrespondenceOptions {
+  double cell_mm = 30;            // display grid cell size
+  double max_height_mm = 60;      // the display volume: z in [min, max]
+  double min_height_mm = -6;
+  double display_margin_mm = 25;  // ... and x, y this far beyond the display
+  double max_ray_gap_mm = 6;      // two rays that miss each other by more do not meet
+  double max_reprojection_px = 4;
+  double history_gate_mm = 30;    // a predicted track position within this pulls a hypothesis
+  void Check() const;
+};
+
+struct Fingertip3d {
+  cv::Point3d point_in_display;   // mm
+  std::vector<int> detection;     // per camera: index of its detection, or -1
+  int views = 0;
+  double rms_px = 0;
+  double cost = 0;
+  // The finger's direction from the cameras' image directions (unit, display
+  // frame, knuckle to tip), when two or more views give one.
+  std::optional<cv::Vec3d> direction;
+};
+
+// cameras[c] sees detections[c]. predicted: where current tracks expect a tip.
+std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cameras,
+                                    const std::vector<std::vector<ViewDetection>>& detections,
+                                    const DisplayGeometry& display, const std::vector<cv::Point3d>& predicted,
+                                    const CorrespondenceOptions& options);
+
+}  // namespace mt::stereo

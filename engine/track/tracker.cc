@@ -1,0 +1,148 @@
+#include "engine/track/tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <stdexcept>
+
+namespace mt::track {
+
+void TrackerOptions::Check() const {
+  if (!(touch_mm >= 0) || !(hysteresis_mm >= 0) || !(gate_mm > 0) || max_missed_frames < 0 || confirm_frames < 1 ||
+      !(smoothing > 0 && smoothing <= 1))
+    throw std::invalid_argument("tracker options out of range");
+}
+
+void DirectionAngles(const cv::Vec3d& d, double* yaw_deg, double* pitch_deg) {
+  *yaw_deg = std::atan2(d[1], d[0]) * 180 / CV_PI;
+  *pitch_deg = std::asin(std::clamp(-d[2], -1.0, 1.0)) * 180 / CV_PI;
+}
+
+namespace {
+double AngleDiff(double a, double b) {
+  double d = std::fmod(a - b + 540.0, 360.0) - 180.0;
+  return std::abs(d);
+}
+}  // namespace
+
+FingertipTracker::FingertipTracker(TrackerOptions options) : options_(options) { options_.Check(); }
+
+std::vector<cv::Point3d> FingertipTracker::Predict(double time_s) const {
+  std::vector<cv::Point3d> out;
+  for (const auto& t : tracks_) {
+    const double dt = time_s - t.last_time_s;
+    out.push_back(t.tip.position + cv::Point3d(t.tip.velocity_mm_s * dt));
+  }
+  return out;
+}
+
+std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vector<stereo::Fingertip3d>& meas) {
+  const int nt = static_cast<int>(tracks_.size()), nm = static_cast<int>(meas.size());
+  // Cost of each track-measurement pairing: distance to the prediction, plus
+  // direction disagreement; beyond the gate, no pairing.
+  std::vector<std::vector<double>> cost(nt, std::vector<double>(nm, -1));
+  const auto pred = Predict(time_s);
+  for (int t = 0; t < nt; ++t)
+    for (int m = 0; m < nm; ++m) {
+      double d = cv::norm(cv::Vec3d(meas[m].point_in_display - pred[t]));
+      if (meas[m].direction && tracks_[t].tip.has_direction) {
+        double yaw, pitch;
+        DirectionAngles(*meas[m].direction, &yaw, &pitch);
+        d += options_.angle_weight_mm_per_deg * std::min(90.0, AngleDiff(yaw, tracks_[t].tip.yaw_deg));
+      }
+      if (d <= options_.gate_mm) cost[t][m] = d;
+    }
+  // Optimal assignment (few tracks: exhaustive with pruning) maximising
+  // pairs, then minimising total cost.
+  std::vector<int> match(nt, -1), best(nt, -1), used(nm, 0);
+  int best_pairs = -1;
+  double best_cost = 1e18;
+  std::function<void(int, int, double)> search = [&](int t, int pairs, double c) {
+    if (t == nt) {
+      if (pairs > best_pairs || (pairs == best_pairs && c < best_cost)) best_pairs = pairs, best_cost = c, best = match;
+      return;
+    }
+    if (pairs + (nt - t) < best_pairs) return;
+    for (int m = 0; m < nm; ++m) {
+      if (used[m] || cost[t][m] < 0) continue;
+      used[m] = 1, match[t] = m;
+      search(t + 1, pairs + 1, c + cost[t][m]);
+      used[m] = 0, match[t] = -1;
+    }
+    search(t + 1, pairs, c);
+  };
+  if (nt <= 10) search(0, 0, 0.0);
+  else {
+    // Many tracks: nearest first.
+    for (int t = 0; t < nt; ++t) {
+      int bm = -1;
+      for (int m = 0; m < nm; ++m)
+        if (!used[m] && cost[t][m] >= 0 && (bm < 0 || cost[t][m] < cost[t][bm])) bm = m;
+      if (bm >= 0) best[t] = bm, used[bm] = 1;
+    }
+  }
+  std::vector<char> taken(nm, 0);
+  const double a = options_.smoothing;
+  for (int t = 0; t < nt; ++t) {
+    Track& tr = tracks_[t];
+    const double dt = std::max(1e-6, time_s - tr.last_time_s);
+    if (best[t] < 0) {
+      // Bridge the gap by prediction.
+      tr.tip.position = pred[t];
+      tr.tip.predicted = true;
+      ++tr.tip.missed_frames;
+      tr.last_time_s = time_s;
+      continue;
+    }
+    const stereo::Fingertip3d& m = meas[best[t]];
+    taken[best[t]] = 1;
+    const cv::Point3d p = pred[t] * (1 - a) + m.point_in_display * a;
+    const cv::Vec3d v_new = cv::Vec3d(p - tr.tip.position) / dt;
+    const cv::Vec3d v = tr.hits > 0 ? tr.tip.velocity_mm_s * (1 - a) + v_new * a : cv::Vec3d(0, 0, 0);
+    tr.tip.acceleration_mm_s2 = (v - tr.tip.velocity_mm_s) / dt;
+    tr.tip.velocity_mm_s = v;
+    tr.tip.position = p;
+    if (m.direction) {
+      double yaw, pitch;
+      DirectionAngles(*m.direction, &yaw, &pitch);
+      if (!tr.tip.has_direction) {
+        tr.tip.yaw_deg = yaw, tr.tip.pitch_deg = pitch, tr.tip.has_direction = true;
+      } else {
+        // Smooth the yaw on the circle.
+        const double d = std::fmod(yaw - tr.tip.yaw_deg + 540.0, 360.0) - 180.0;
+        tr.tip.yaw_deg = std::fmod(tr.tip.yaw_deg + a * d + 540.0, 360.0) - 180.0;
+        tr.tip.pitch_deg = tr.tip.pitch_deg * (1 - a) + pitch * a;
+      }
+    }
+    tr.tip.predicted = false;
+    tr.tip.missed_frames = 0;
+    ++tr.hits;
+    tr.last_time_s = time_s;
+  }
+  // End tracks missed too long; start new ones.
+  tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
+                               [&](const Track& t) { return t.tip.missed_frames > options_.max_missed_frames; }),
+                tracks_.end());
+  for (int m = 0; m < nm; ++m) {
+    if (taken[m]) continue;
+    Track t;
+    t.tip.id = next_id_++;
+    t.tip.position = meas[m].point_in_display;
+    if (meas[m].direction) DirectionAngles(*meas[m].direction, &t.tip.yaw_deg, &t.tip.pitch_deg), t.tip.has_direction = true;
+    t.last_time_s = time_s;
+    t.hits = 1;
+    tracks_.push_back(t);
+  }
+  std::vector<TrackedTip> out;
+  for (auto& t : tracks_) {
+    ++t.tip.age_frames;
+    // Touch with hysteresis.
+    const double z = t.tip.position.z;
+    if (t.tip.touching) t.tip.touching = z <= options_.touch_mm + options_.hysteresis_mm;
+    else t.tip.touching = z <= options_.touch_mm;
+    if (t.hits >= options_.confirm_frames) out.push_back(t.tip);
+  }
+  return out;
+}
+
+}  // namespace mt::track

@@ -1,0 +1,65 @@
+#pragma once
+// Fingertips tracked in 3D over time: persistent ids, a constant-velocity
+// prediction that bridges a short gap (occlusion, a missed frame) instead of
+// starting a new id, the finger's yaw and pitch smoothed over time (they
+// keep apart two fingers that come close while pointing differently), and
+// touch/hover from the height above the glass with hysteresis so a touch
+// does not flicker.
+
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "engine/stereo/correspondence.h"
+
+namespace mt::track {
+
+struct TrackerOptions {
+  double touch_mm = 3.0;          // touching at or below this height (spec default)
+  double hysteresis_mm = 1.5;     // ... and released only above touch_mm + this
+  double gate_mm = 25;            // a measurement farther than this from a track's prediction is not it
+  double angle_weight_mm_per_deg = 0.3;  // direction disagreement counts like this much distance
+  int max_missed_frames = 6;      // a track not seen for longer ends
+  int confirm_frames = 2;         // a new track is reported after this many frames in a row
+  double smoothing = 0.6;         // weight of the measurement in each update (0..1]
+  void Check() const;
+};
+
+struct TrackedTip {
+  int id = 0;
+  cv::Point3d position;           // display frame, mm (z = height above the glass)
+  cv::Vec3d velocity_mm_s{0, 0, 0};
+  cv::Vec3d acceleration_mm_s2{0, 0, 0};
+  double yaw_deg = 0, pitch_deg = 0;
+  bool has_direction = false;
+  bool touching = false;
+  int age_frames = 0, missed_frames = 0;
+  bool predicted = false;         // not measured this frame
+};
+
+class FingertipTracker {
+ public:
+  explicit FingertipTracker(TrackerOptions options = {});
+  // Where the live tracks expect a tip at time_s (for correspondence's history cue).
+  std::vector<cv::Point3d> Predict(double time_s) const;
+  // One frame's 3D fingertips; returns the confirmed tracks.
+  std::vector<TrackedTip> Update(double time_s, const std::vector<stereo::Fingertip3d>& measurements);
+  const TrackerOptions& options() const { return options_; }
+
+ private:
+  struct Track {
+    TrackedTip tip;
+    double last_time_s = 0;
+    int hits = 0;
+  };
+  TrackerOptions options_;
+  std::vector<Track> tracks_;
+  int next_id_ = 0;
+};
+
+// yaw (deg, display frame, atan2(dy, dx)) and pitch (deg down into the glass)
+// of a unit direction knuckle to tip.
+void DirectionAngles(const cv::Vec3d& dir, double* yaw_deg, double* pitch_deg);
+
+}  // namespace mt::track
