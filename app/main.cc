@@ -8,6 +8,7 @@
 
 #include "app/cli_calibrate.h"
 #include "app/cli_hand.h"
+#include "app/cli_track.h"
 #include "app/cli_record.h"
 #include "app/cli_simulate.h"
 #ifdef MT_WITH_GUI
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   mt::cli::AddCalibrateCommand(app, exit_code);
   mt::cli::AddHandCommand(app, exit_code);
+  mt::cli::AddTrackCommands(app, exit_code);
   mt::cli::AddRecordCommand(app, exit_code);
   mt::cli::AddSimulateCommand(app, exit_code);
 #ifdef MT_WITH_GUI

@@ -8,9 +8,11 @@ mt_add_library(mt_core
 mt_add_library(mt_io
   SOURCES io/atomic_file.cc io/json_cursor.cc io/box_file.cc io/clicks_file.cc
           io/calibration_file.cc io/csv.cc io/session.cc io/source.cc io/recorder.cc
-          io/settings_file.cc io/depth_camera.cc
+          io/settings_file.cc io/depth_camera.cc io/tuio.cc
   DEPS mt_core opencv_imgcodecs opencv_videoio nlohmann_json::nlohmann_json Threads::Threads
   PCH <opencv2/core.hpp> <nlohmann/json.hpp> <string> <vector>)
+pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo)
+target_link_libraries(mt_io PRIVATE PkgConfig::LIBLO)
 # Live depth cameras when Debian's libopenni2-dev is there (cmake/setup.sh installs it).
 pkg_check_modules(OPENNI2 IMPORTED_TARGET libopenni2)
 if(OPENNI2_FOUND)
@@ -43,11 +45,11 @@ mt_add_library(mt_hand
   SOURCES hand/skin_model.cc hand/hand_tracker.cc hand/markers.cc
   DEPS mt_io opencv_imgproc)
 
+mt_add_library(mt_track
+  SOURCES track/tracker.cc track/track_score.cc
+  DEPS mt_stereo mt_io)
+
 # The one place that wires stages together: settings for all of them.
 mt_add_library(mt_pipeline
-  SOURCES pipeline/settings.cc
-  DEPS mt_mirror mt_hand)
-
-mt_add_library(mt_track
-  SOURCES track/tracker.cc
-  DEPS mt_stereo)
+  SOURCES pipeline/settings.cc pipeline/mirror_pipeline.cc
+  DEPS mt_mirror mt_hand mt_track)

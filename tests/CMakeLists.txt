@@ -5,6 +5,7 @@ mt_add_test(core_test SOURCES engine/core/camera_test.cc engine/core/error_test.
 mt_add_test(io_test
   SOURCES engine/io/box_file_test.cc engine/io/clicks_file_test.cc engine/io/calibration_file_test.cc
           engine/io/csv_test.cc engine/io/session_test.cc engine/io/source_test.cc engine/io/atomic_file_test.cc engine/io/json_cursor_test.cc
+          engine/io/tuio_test.cc
   DEPS mt_io)
 mt_add_test(sim_test
   SOURCES engine/sim/rig_test.cc engine/sim/ray_scene_test.cc engine/sim/renderer_test.cc

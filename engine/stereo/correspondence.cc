@@ -113,10 +113,18 @@ std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cams,
           h.detection = idx;
           h.views = static_cast<int>(obs.size());
           h.rms_px = t->rms_px;
+          // A camera that should see the point (in front, inside its image) but
+          // has no detection there speaks against it: occlusion happens, so a
+          // penalty rather than a veto.
+          int silent = 0;
+          for (int c = 0; c < nc; ++c) {
+            if (idx[c] >= 0 || cams[c]->ToCamera(p)[2] <= 0) continue;
+            if (cams[c]->InImage(cams[c]->Project(p), 5)) ++silent;
+          }
           double history = 1.0;
           for (const auto& pr : predicted) history = std::min(history, cv::norm(cv::Vec3d(p - pr)) / std::max(1e-9, o.history_gate_mm));
           // Lower is better: reprojection, fewer views, far from every track.
-          h.cost = t->rms_px / o.max_reprojection_px - 0.6 * (h.views - 2) + 0.5 * history;
+          h.cost = t->rms_px / o.max_reprojection_px - 0.6 * (h.views - 2) + 0.5 * history + 0.7 * silent;
           hyps.push_back(std::move(h));
         }
   // One assignment: the set of hypotheses sharing no detection that

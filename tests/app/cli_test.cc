@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -291,6 +292,87 @@ TEST(CliHand, LiveWithoutACameraSaysSo) {
               r.err.find("openni2:any: this build has no OpenNI2") != std::string::npos)
       << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "f.csv"));
+}
+
+}  // namespace
+
+namespace {
+
+TEST(CliTrack, ASessionWithACorruptAndAMissingFrameIsTrackedToItsEnd) {
+  const auto dir = mt::testing::TempDir() / "s";
+  ASSERT_EQ(Exec("simulate --out " + dir.string() + " --frames 30 --seed 5").code, 0);
+  std::filesystem::remove(dir / "cam1" / "000010.png");
+  mt::testing::WriteText(dir / "cam2" / "000020.png", "garbage");
+  const std::string out = (dir / "tracks.csv").string(), det = (dir / "detections.csv").string();
+  const CmdResult r = Exec("track " + dir.string() + " --out " + out + " --detections " + det);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("frame 10: cam1: missing"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("frame 20: cam2: unreadable"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(LastLine(r.out));
+  EXPECT_EQ(j["frames"], 30);
+  EXPECT_EQ(j["frames_with_problems"], 2);
+  for (const auto& row : mt::ReadCsvRows<mt::TrackRow>(out)) EXPECT_TRUE(row.state == "touch" || row.state == "hover");
+  for (const auto& row : mt::ReadCsvRows<mt::DetectionRow>(det)) {
+    EXPECT_FALSE(row.frame == 10 && row.camera == "cam1");
+    EXPECT_FALSE(row.frame == 20 && row.camera == "cam2");
+  }
+}
+
+TEST(CliTrack, ABrokenCalibrationExitsTwoNamingIt) {
+  const auto dir = mt::testing::TempDir();
+  ASSERT_EQ(Exec("simulate --out " + (dir / "s").string() + " --frames 2").code, 0);
+  mt::testing::WriteText(dir / "bad.yaml", "%YAML:1.0\n---\ncameras: [ \"cam0\" ]\ncam0:\n   image_width: 640\n");
+  const CmdResult r = Exec("track " + (dir / "s").string() + " --out " + (dir / "t.csv").string() + " --calibration " +
+                           (dir / "bad.yaml").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("bad.yaml"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.csv"));
+  EXPECT_EQ(Exec("track " + (dir / "s").string() + " --out " + (dir / "t.csv").string() + " --tuio nowhere:port").code, 2);
+}
+
+TEST(CliEval, The3dStagesOnGroundTruthViewsMeetTheTargets) {
+  // The 2D detector is not good enough yet (README); with the ground truth's
+  // 2D tips the 3D stages alone are measured through the real command.
+  const auto dir = mt::testing::TempDir() / "s";
+  ASSERT_EQ(Exec("simulate --out " + dir.string() + " --frames 90 --seed 6 --hands 3").code, 0);
+  const CmdResult r = Exec("eval " + dir.string() + " --oracle-views 0.5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(LastLine(r.out));
+  EXPECT_GE(j["recall"].get<double>(), 0.97);
+  EXPECT_GE(j["precision"].get<double>(), 0.97);
+  EXPECT_LE(j["rms_3d_mm"].get<double>(), 2.0);
+  EXPECT_GE(j["touch_accuracy"].get<double>(), 0.98);
+  EXPECT_LE(j["id_switches"].get<int>(), 1);
+}
+
+TEST(CliTrack, OscdumpReceivesTuioBundles) {
+  if (std::system("command -v oscdump >/dev/null 2>&1") != 0) GTEST_SKIP() << "liblo-tools (oscdump) not installed";
+  const auto dir = mt::testing::TempDir();
+  ASSERT_EQ(Exec("simulate --out " + (dir / "s").string() + " --frames 15 --seed 2").code, 0);
+  const int port = 20000 + static_cast<int>(::getpid() % 20000);
+  const std::string dump = (dir / "osc.txt").string();
+  std::system(("(timeout 8 stdbuf -oL oscdump " + std::to_string(port) + " > " + dump + " 2>&1 &)").c_str());
+  ::usleep(500000);
+  const CmdResult r = Exec("track " + (dir / "s").string() + " --out " + (dir / "t.csv").string() + " --oracle-views 0.3 --tuio 127.0.0.1:" +
+                           std::to_string(port));
+  ASSERT_EQ(r.code, 0) << r.err;
+  ::usleep(500000);
+  std::ifstream in(dump);
+  std::string line;
+  int source = 0, alive = 0, set2 = 0, set3 = 0, fseq = 0;
+  while (std::getline(in, line)) {
+    source += line.find("/tuio/2Dcur ss \"source\" \"mirrortrack@") != std::string::npos;
+    alive += line.find("/tuio/2Dcur s") != std::string::npos && line.find("\"alive\"") != std::string::npos;
+    set2 += line.find("/tuio/2Dcur sifffff \"set\"") != std::string::npos;
+    set3 += line.find("/tuio/3Dcur sifffffff \"set\"") != std::string::npos;
+    fseq += line.find("/tuio/2Dcur si \"fseq\"") != std::string::npos;
+  }
+  std::system(("pkill -f 'oscdump " + std::to_string(port) + "' >/dev/null 2>&1").c_str());
+  EXPECT_GE(source, 10);
+  EXPECT_GE(alive, 10);
+  EXPECT_GE(fseq, 10);
+  EXPECT_GE(set2, 10);
+  EXPECT_GE(set3, 10);
 }
 
 }  // namespace

@@ -1,0 +1,190 @@
+#include "app/cli_track.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <random>
+
+#include "app/cli_common.h"
+#include "engine/core/error.h"
+#include "engine/io/csv.h"
+#include "engine/io/session.h"
+#include "engine/io/source.h"
+#include "engine/io/tuio.h"
+#include "engine/pipeline/mirror_pipeline.h"
+#include "engine/pipeline/settings.h"
+#include "engine/track/track_score.h"
+
+namespace mt::cli {
+
+namespace {
+
+struct TrackArgs {
+  std::string session, out, detections, calibration, settings, tuio;
+  double oracle_noise_px = -1;  // >= 0: 2D detections from the ground truth (diagnostic of the 3D stages)
+};
+
+struct TrackRun {
+  std::vector<TrackRow> tracks;
+  std::vector<DetectionRow> detections;
+  int frames = 0, frames_with_problems = 0, tuio_bundles = 0;
+  std::vector<double> latency_ms;
+  double detect_ms = 0, correspond_ms = 0, track_ms = 0;
+  std::optional<track::TrackScore> score;
+};
+
+TrackRun Run(const TrackArgs& a, bool want_score) {
+  const Session s = OpenSession(a.session);
+  if (s.info.kind != SessionKind::kMirror)
+    throw InputError(a.session + "/session.json", "kind", "expected a mirror session (use `hand` for depth sessions)");
+  std::optional<Calibration> cal;
+  if (!a.calibration.empty())
+    cal = ReadCalibrationFile(a.calibration);  // a broken file: InputError naming it (exit 2)
+  else
+    cal = s.calibration;
+  if (!cal) throw InputError(a.session + "/calibration.yaml", "", "no calibration: calibrate first or pass --calibration");
+  pipeline::MirrorPipelineOptions po;
+  if (!a.settings.empty()) po.detector = pipeline::ReadSettings(a.settings).detector;
+  pipeline::MirrorPipeline pipe(*cal, s.info.cameras, po);
+  std::unique_ptr<TuioSender> tuio;
+  if (!a.tuio.empty()) tuio = std::make_unique<TuioSender>(a.tuio, cal->display);
+  std::unique_ptr<track::TrackScorer> scorer;
+  if (want_score) {
+    if (!s.has_groundtruth || s.groundtruth_views.empty())
+      throw InputError(a.session + "/groundtruth.csv", "", "eval needs groundtruth.csv and groundtruth_cameras.csv");
+    scorer = std::make_unique<track::TrackScorer>(s.groundtruth, s.groundtruth_views, 2, 10, po.tracker.touch_mm);
+  }
+  if (a.oracle_noise_px >= 0 && s.groundtruth_views.empty())
+    throw InputError(a.session + "/groundtruth_cameras.csv", "", "--oracle-views needs the per-camera ground truth");
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> noise(0, std::max(0.0, a.oracle_noise_px));
+
+  TrackRun r;
+  SessionSource src(a.session);
+  ProgressBar bar(want_score ? "eval" : "track");
+  std::vector<std::string> last_error(s.info.cameras.size());
+  for (int f = 0; f < s.info.frames; ++f) {
+    bar.Update(f, s.info.frames);
+    FrameSet set = src.Load(f);
+    bool problem = false;
+    for (size_t c = 0; c < set.frames.size(); ++c)
+      if (!set.frames[c].ok()) {
+        problem = true;
+        std::fprintf(stderr, "mirrortrack: warning: %s: frame %d: %s: %s; going on without it\n", a.session.c_str(), f,
+                     s.info.cameras[c].c_str(), set.frames[c].error.c_str());
+      }
+    r.frames_with_problems += problem;
+    const pipeline::MirrorFrameResult* res;
+    if (a.oracle_noise_px >= 0) {
+      std::vector<std::vector<mirror::Detection>> det(s.info.cameras.size());
+      for (const auto& v : s.groundtruth_views) {
+        if (v.frame != f || v.hidden) continue;
+        const size_t c = std::find(s.info.cameras.begin(), s.info.cameras.end(), v.camera) - s.info.cameras.begin();
+        if (c >= det.size() || !set.frames[c].ok()) continue;
+        mirror::Detection d;
+        d.tip_px = {v.u + noise(rng), v.v + noise(rng)};
+        d.score = 1;
+        det[c].push_back(d);
+      }
+      res = &pipe.ProcessDetections(f, set.time_s, std::move(det));
+    } else {
+      res = &pipe.Process(set);
+    }
+    ++r.frames;
+    r.latency_ms.push_back(res->total_ms);
+    r.detect_ms += res->detect_ms, r.correspond_ms += res->correspond_ms, r.track_ms += res->track_ms;
+    for (size_t c = 0; c < res->detections.size(); ++c)
+      for (const auto& d : res->detections[c])
+        r.detections.push_back({f, s.info.cameras[c], d.tip_px.x, d.tip_px.y, d.yaw_deg, d.score});
+    std::vector<TuioCursor> cursors;
+    for (const auto& t : res->tracks) {
+      r.tracks.push_back({f, set.time_s, t.id, t.position.x, t.position.y, t.position.z, t.yaw_deg, t.pitch_deg,
+                          t.touching ? "touch" : "hover"});
+      cursors.push_back({t.id, t.position.x, t.position.y, t.position.z, t.velocity_mm_s[0], t.velocity_mm_s[1],
+                         t.velocity_mm_s[2], cv::norm(t.acceleration_mm_s2)});
+    }
+    if (tuio) {
+      std::string err;
+      if (tuio->Send(f, cursors, &err)) ++r.tuio_bundles;
+      else std::fprintf(stderr, "mirrortrack: warning: TUIO %s: %s\n", a.tuio.c_str(), err.c_str());
+    }
+    if (scorer) scorer->Add(f, 1.0 / std::max(1.0, s.info.fps), res->tracks);
+  }
+  bar.Update(s.info.frames, s.info.frames);
+  if (r.frames == 0) throw InputError(a.session, "", "no frames: nothing to track");
+  if (scorer) r.score = scorer->score();
+  return r;
+}
+
+nlohmann::json Timing(const TrackRun& r) {
+  std::vector<double> l = r.latency_ms;
+  std::sort(l.begin(), l.end());
+  const double n = std::max(1, r.frames);
+  return {{"detect_ms", r.detect_ms / n}, {"correspond_ms", r.correspond_ms / n}, {"track_ms", r.track_ms / n},
+          {"latency_p50_ms", l.empty() ? 0 : l[l.size() / 2]}, {"latency_p99_ms", l.empty() ? 0 : l[l.size() * 99 / 100]}};
+}
+
+int RunTrack(const TrackArgs& a) {
+  const TrackRun r = Run(a, false);
+  WriteCsvRows(a.out, r.tracks);
+  if (!a.detections.empty()) WriteCsvRows(a.detections, r.detections);
+  nlohmann::json j = {{"command", "track"}, {"session", a.session}, {"out", a.out}, {"frames", r.frames},
+                      {"frames_with_problems", r.frames_with_problems}, {"track_rows", r.tracks.size()},
+                      {"detections", r.detections.size()}, {"timing", Timing(r)}};
+  if (!a.tuio.empty()) j["tuio_bundles"] = r.tuio_bundles;
+  if (a.oracle_noise_px >= 0) j["oracle_views_noise_px"] = a.oracle_noise_px;
+  PrintSummary(j);
+  return 0;
+}
+
+int RunEval(const TrackArgs& a) {
+  const TrackRun r = Run(a, true);
+  const track::TrackScore& s = *r.score;
+  nlohmann::json j = {{"command", "eval"},
+                      {"session", a.session},
+                      {"frames", r.frames},
+                      {"tips_seen_by_two_cameras", s.truths},
+                      {"recall", s.Recall()},
+                      {"precision", s.Precision()},
+                      {"rms_3d_mm", s.RmsMm()},
+                      {"touch_accuracy", s.TouchAccuracy()},
+                      {"id_switches", s.id_switches},
+                      {"id_switches_per_minute", s.IdSwitchesPerMinute()},
+                      {"timing", Timing(r)}};
+  if (a.oracle_noise_px >= 0) j["oracle_views_noise_px"] = a.oracle_noise_px;
+  PrintSummary(j);
+  return 0;
+}
+
+void AddCommon(CLI::App* cmd, TrackArgs& a) {
+  cmd->add_option("session", a.session, "Mirror session directory")->required();
+  cmd->add_option("--calibration", a.calibration, "Calibration file (default: the session's calibration.yaml)");
+  cmd->add_option("--settings", a.settings, "Settings file (YAML; its \"detector\" section)");
+  cmd->add_option("--oracle-views", a.oracle_noise_px,
+                  "Diagnostic: take the 2D tips from groundtruth_cameras.csv with this much noise (px) instead of the "
+                  "detector, to measure the 3D stages alone")
+      ->check(CLI::NonNegativeNumber);
+}
+
+}  // namespace
+
+void AddTrackCommands(CLI::App& app, int& exit_code) {
+  auto t = std::make_shared<TrackArgs>();
+  CLI::App* track = app.add_subcommand(
+      "track", "The multi-camera tracker over a session: 2D fingertips per camera, 3D fingertips by triangulation and "
+               "correspondence, tracks with ids and touch/hover; writes tracks.csv, optionally detections.csv and TUIO");
+  AddCommon(track, *t);
+  track->add_option("--out", t->out, "tracks.csv to write: frame,time_s,id,x_mm,y_mm,z_mm,yaw_deg,pitch_deg,state")->required();
+  track->add_option("--detections", t->detections, "detections.csv to write: frame,camera,u,v,yaw_deg,score");
+  track->add_option("--tuio", t->tuio, "Send TUIO 1.1 (/tuio/2Dcur and /tuio/3Dcur) to HOST:PORT, e.g. 127.0.0.1:3333");
+  track->callback([t, &exit_code] { exit_code = Guarded([&] { return RunTrack(*t); }); });
+
+  auto e = std::make_shared<TrackArgs>();
+  CLI::App* eval = app.add_subcommand(
+      "eval", "Tracks a session and scores it against its ground truth: recall and precision of the tips seen by two "
+              "or more cameras, 3D RMS error, touch/hover accuracy, id switches");
+  AddCommon(eval, *e);
+  eval->callback([e, &exit_code] { exit_code = Guarded([&] { return RunEval(*e); }); });
+}
+
+}  // namespace mt::cli

@@ -1,0 +1,91 @@
+#include "engine/pipeline/mirror_pipeline.h"
+
+#include <chrono>
+#include <future>
+
+#include "engine/core/error.h"
+
+namespace mt::pipeline {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+}  // namespace
+
+MirrorPipeline::MirrorPipeline(const Calibration& cal, std::vector<std::string> cameras, MirrorPipelineOptions o)
+    : cameras_(std::move(cameras)), display_(cal.display), options_(o), tracker_(o.tracker) {
+  options_.correspondence.Check();
+  for (const auto& name : cameras_) {
+    const CameraCalibration* c = cal.Find(name);
+    if (!c) throw InputError("calibration", name, "camera missing from the calibration");
+    models_.push_back(c->model);
+    detectors_.push_back(std::make_unique<mirror::CameraDetector>(o.detector, mirror::MirrorGeometry(c->model, display_),
+                                                                  o.low_res_factor));
+  }
+}
+
+MirrorPipeline::~MirrorPipeline() = default;
+
+const MirrorFrameResult& MirrorPipeline::Process(const FrameSet& set) {
+  const auto t0 = Clock::now();
+  MirrorFrameResult& r = result_;
+  r = MirrorFrameResult{};
+  r.frame = set.index;
+  r.time_s = set.time_s;
+  const size_t n = cameras_.size();
+  r.detections.assign(n, {});
+  r.camera_errors.assign(n, "");
+  auto run = [&](size_t c) {
+    if (c >= set.frames.size() || !set.frames[c].ok()) {
+      r.camera_errors[c] = c < set.frames.size() ? set.frames[c].error : "no frame";
+      return;
+    }
+    r.detections[c] = detectors_[c]->Process(set.frames[c].image).detections;
+  };
+  if (options_.parallel && n > 1) {
+    std::vector<std::future<void>> jobs;
+    for (size_t c = 1; c < n; ++c) jobs.push_back(std::async(std::launch::async, run, c));
+    run(0);
+    for (auto& j : jobs) j.get();
+  } else {
+    for (size_t c = 0; c < n; ++c) run(c);
+  }
+  const auto t1 = Clock::now();
+  Finish(r, t0, t1);
+  return r;
+}
+
+const MirrorFrameResult& MirrorPipeline::ProcessDetections(int frame, double time_s,
+                                                          std::vector<std::vector<mirror::Detection>> detections) {
+  const auto t0 = Clock::now();
+  MirrorFrameResult& r = result_;
+  r = MirrorFrameResult{};
+  r.frame = frame;
+  r.time_s = time_s;
+  detections.resize(cameras_.size());
+  r.detections = std::move(detections);
+  r.camera_errors.assign(cameras_.size(), "");
+  Finish(r, t0, Clock::now());
+  return r;
+}
+
+void MirrorPipeline::Finish(MirrorFrameResult& r, std::chrono::steady_clock::time_point t0,
+                            std::chrono::steady_clock::time_point t1) {
+  const size_t n = cameras_.size();
+  std::vector<const CameraModel*> cams;
+  std::vector<std::vector<stereo::ViewDetection>> views(n);
+  for (size_t c = 0; c < n; ++c) {
+    cams.push_back(&models_[c]);
+    for (const auto& d : r.detections[c]) views[c].push_back({d.tip_px, d.yaw_deg, d.score});
+  }
+  r.fingertips = stereo::Correspond(cams, views, display_, tracker_.Predict(r.time_s), options_.correspondence);
+  const auto t2 = Clock::now();
+  r.tracks = tracker_.Update(r.time_s, r.fingertips);
+  const auto t3 = Clock::now();
+  r.detect_ms = Ms(t0, t1);
+  r.correspond_ms = Ms(t1, t2);
+  r.track_ms = Ms(t2, t3);
+  r.total_ms = Ms(t0, t3);
+}
+
+}  // namespace mt::pipeline

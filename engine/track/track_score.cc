@@ -1,0 +1,50 @@
+#include "engine/track/track_score.h"
+
+namespace mt::track {
+
+TrackScorer::TrackScorer(std::vector<GroundTruthTipRow> truth, std::vector<GroundTruthViewRow> views, int cameras_needed,
+                         double match_mm, double touch_mm, double margin_mm)
+    : cameras_needed_(cameras_needed), match_mm_(match_mm), touch_mm_(touch_mm), margin_mm_(margin_mm) {
+  for (auto& t : truth) truth_[t.frame].push_back(t);
+  for (const auto& v : views)
+    if (!v.hidden) ++views_[v.frame][v.id];
+}
+
+void TrackScorer::Add(int frame, double frame_seconds, const std::vector<TrackedTip>& tracks) {
+  score_.seconds += frame_seconds;
+  score_.reported += static_cast<int>(tracks.size());
+  std::vector<char> used(tracks.size(), 0);
+  for (const auto& g : truth_[frame]) {
+    if (views_[frame][g.id] < cameras_needed_) continue;
+    ++score_.truths;
+    int best = -1;
+    double bd = match_mm_;
+    for (size_t k = 0; k < tracks.size(); ++k) {
+      const double d = cv::norm(cv::Vec3d(tracks[k].position - cv::Point3d(g.x_mm, g.y_mm, g.z_mm)));
+      if (!used[k] && d <= bd) bd = d, best = static_cast<int>(k);
+    }
+    if (best < 0) continue;
+    used[best] = 1;
+    ++score_.matched;
+    score_.sum_sq_mm += bd * bd;
+    if (std::abs(g.z_mm - touch_mm_) > margin_mm_) {
+      ++score_.touch_scored;
+      score_.touch_right += tracks[best].touching == (g.z_mm <= touch_mm_);
+    }
+    auto it = last_track_.find(g.id);
+    if (it != last_track_.end() && it->second != tracks[best].id) ++score_.id_switches;
+    last_track_[g.id] = tracks[best].id;
+  }
+  // Reports matched to no truth that needs two views may still be real tips
+  // seen by one camera: count as wrong only those far from every truth.
+  for (size_t k = 0; k < tracks.size(); ++k) {
+    if (used[k]) continue;
+    for (const auto& g : truth_[frame])
+      if (cv::norm(cv::Vec3d(tracks[k].position - cv::Point3d(g.x_mm, g.y_mm, g.z_mm))) <= match_mm_) {
+        --score_.reported;  // a real tip the scoring does not require
+        break;
+      }
+  }
+}
+
+}  // namespace mt::track

@@ -1,0 +1,45 @@
+#pragma once
+// Tracks scored against a session's ground truth, frame by frame: a
+// fingertip seen unhidden by at least two cameras should be tracked within
+// match_mm; recall, precision, 3D RMS of the matches, touch/hover right away
+// from the threshold (|z - touch| > margin), id switches.
+
+#include <map>
+#include <vector>
+
+#include "engine/io/csv.h"
+#include "engine/track/tracker.h"
+
+namespace mt::track {
+
+struct TrackScore {
+  int truths = 0, matched = 0, reported = 0;
+  double sum_sq_mm = 0;
+  int touch_scored = 0, touch_right = 0;
+  int id_switches = 0;
+  double seconds = 0;
+  double Recall() const { return truths ? double(matched) / truths : 1.0; }
+  double Precision() const { return reported ? double(matched) / reported : 1.0; }
+  double RmsMm() const { return matched ? std::sqrt(sum_sq_mm / matched) : 0.0; }
+  double TouchAccuracy() const { return touch_scored ? double(touch_right) / touch_scored : 1.0; }
+  double IdSwitchesPerMinute() const { return seconds > 0 ? id_switches * 60.0 / seconds : 0.0; }
+};
+
+class TrackScorer {
+ public:
+  TrackScorer(std::vector<GroundTruthTipRow> truth, std::vector<GroundTruthViewRow> views, int cameras_needed = 2,
+              double match_mm = 10, double touch_mm = 3, double touch_margin_mm = 1.5);
+  // One frame's confirmed tracks.
+  void Add(int frame, double frame_seconds, const std::vector<TrackedTip>& tracks);
+  const TrackScore& score() const { return score_; }
+
+ private:
+  std::map<int, std::vector<GroundTruthTipRow>> truth_;
+  std::map<int, std::map<int, int>> views_;  // frame -> id -> unhidden views
+  int cameras_needed_;
+  double match_mm_, touch_mm_, margin_mm_;
+  std::map<int, int> last_track_;  // truth id -> track id
+  TrackScore score_;
+};
+
+}  // namespace mt::track
