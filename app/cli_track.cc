@@ -84,6 +84,16 @@ TrackRun Run(const TrackArgs& a, bool want_score) {
         mirror::Detection d;
         d.tip_px = {v.u + noise(rng), v.v + noise(rng)};
         d.score = 1;
+        // The image direction of the finger, from the ground truth's yaw and pitch.
+        for (const auto& g : s.groundtruth)
+          if (g.frame == f && g.id == v.id) {
+            const CameraModel& m = cal->Find(s.info.cameras[c])->model;
+            const double yaw = g.yaw_deg * CV_PI / 180, pitch = g.pitch_deg * CV_PI / 180;
+            const cv::Point3d tip(g.x_mm, g.y_mm, g.z_mm);
+            const cv::Point3d dir(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), -std::sin(pitch));
+            const cv::Point2d k = m.Project(tip - 20 * dir), t = m.Project(tip);
+            d.yaw_deg = std::atan2(t.y - k.y, t.x - k.x) * 180 / CV_PI;
+          }
         det[c].push_back(d);
       }
       res = &pipe.ProcessDetections(f, set.time_s, std::move(det));

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <set>
+#include <tuple>
 #include <stdexcept>
 
 #include "engine/stereo/triangulate.h"
@@ -37,7 +38,11 @@ std::set<long> CellsOf(const Ray& r, const DisplayGeometry& d, const Corresponde
   for (double t = ta; t <= tb + 1e-9; t += std::max(step, len / 400)) {
     const cv::Vec3d p = r.origin + t * r.dir;
     if (!d.Contains(p[0], p[1], o.display_margin_mm)) continue;
-    out.insert(CellKey(static_cast<int>(std::floor(p[0] / o.cell_mm)), static_cast<int>(std::floor(p[1] / o.cell_mm))));
+    // With the neighbouring cells: samples half a cell apart can step over a
+    // cell's corner, and a tip right on a corner must not fall between.
+    const int ix = static_cast<int>(std::floor(p[0] / o.cell_mm)), iy = static_cast<int>(std::floor(p[1] / o.cell_mm));
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy) out.insert(CellKey(ix + dx, iy + dy));
   }
   return out;
 }
@@ -53,6 +58,39 @@ bool Closest(const Ray& a, const Ray& b, cv::Vec3d* mid, double* gap) {
   *mid = 0.5 * (p + q);
   *gap = cv::norm(p - q);
   return true;
+}
+
+// The finger's 3D direction: each view's image direction spans a plane with
+// its camera centre; two planes cross along the finger. Oriented knuckle to
+// tip by the first view.
+std::optional<cv::Vec3d> DirectionOf(const std::vector<const CameraModel*>& cams,
+                                     const std::vector<std::vector<ViewDetection>>& det, const Fingertip3d& f) {
+  const int nc = static_cast<int>(cams.size());
+  std::vector<cv::Vec3d> normals;
+  for (int c = 0; c < nc; ++c) {
+    if (f.detection[c] < 0) continue;
+    const ViewDetection& d = det[c][f.detection[c]];
+    const double a = d.yaw_deg * CV_PI / 180;
+    const cv::Vec3d r1 = cams[c]->RayInDisplay(d.px);
+    const cv::Vec3d r0 = cams[c]->RayInDisplay(d.px - 20.0 * cv::Point2d(std::cos(a), std::sin(a)));
+    cv::Vec3d n = r0.cross(r1);
+    if (cv::norm(n) > 1e-9) normals.push_back(n / cv::norm(n));
+  }
+  if (normals.size() < 2) return std::nullopt;
+  cv::Vec3d dir = normals[0].cross(normals[1]);
+  if (cv::norm(dir) < 0.05) return std::nullopt;  // planes nearly parallel: no direction
+  dir /= cv::norm(dir);
+  for (int c = 0; c < nc; ++c) {
+    if (f.detection[c] < 0) continue;
+    const ViewDetection& d = det[c][f.detection[c]];
+    const cv::Point3d& p = f.point_in_display;
+    const cv::Point2d k = cams[c]->Project(cv::Point3d(p.x - 30 * dir[0], p.y - 30 * dir[1], p.z - 30 * dir[2]));
+    const cv::Point2d back = k - d.px;
+    const double a = d.yaw_deg * CV_PI / 180;
+    if (back.x * std::cos(a) + back.y * std::sin(a) > 0) dir = -dir;  // the knuckle lay ahead of the tip: flip
+    break;
+  }
+  return dir;
 }
 
 }  // namespace
@@ -96,35 +134,53 @@ std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cams,
           for (int c = 0; c < nc; ++c) {
             if (c == a || c == b || cams[c]->ToCamera({mid[0], mid[1], mid[2]})[2] <= 0) continue;
             const cv::Point2d q = cams[c]->Project(cv::Point3d(mid[0], mid[1], mid[2]));
-            double best = 2 * o.max_reprojection_px;
+            double best = o.max_reprojection_px;
             for (size_t k = 0; k < det[c].size(); ++k)
               if (cv::norm(det[c][k].px - q) < best) best = cv::norm(det[c][k].px - q), idx[c] = static_cast<int>(k);
           }
+          auto fit = [&](const std::vector<int>& use) {
+            std::vector<Observation> obs;
+            for (int c = 0; c < nc; ++c)
+              if (use[c] >= 0) obs.push_back({cams[c], det[c][use[c]].px});
+            return std::make_pair(Triangulate(obs, 2), static_cast<int>(obs.size()));
+          };
+          auto [t, nviews] = fit(idx);
+          if (nviews > 2 && (!t || t->rms_px > o.max_reprojection_px)) {
+            // The other cameras' detections near the projection were someone
+            // else's: keep the pair alone.
+            for (int c = 0; c < nc; ++c)
+              if (c != a && c != b) idx[c] = -1;
+            std::tie(t, nviews) = fit(idx);
+          }
           if (!seen.insert(idx).second) continue;
-          std::vector<Observation> obs;
-          for (int c = 0; c < nc; ++c)
-            if (idx[c] >= 0) obs.push_back({cams[c], det[c][idx[c]].px});
-          const auto t = Triangulate(obs, 2);
           if (!t || t->rms_px > o.max_reprojection_px) continue;
           const cv::Point3d& p = t->point_in_display;
           if (!in_volume({p.x, p.y, p.z})) continue;  // out-of-bounds depth
           Fingertip3d h;
           h.point_in_display = p;
           h.detection = idx;
-          h.views = static_cast<int>(obs.size());
+          h.views = nviews;
           h.rms_px = t->rms_px;
           // A camera that should see the point (in front, inside its image) but
-          // has no detection there speaks against it: occlusion happens, so a
-          // penalty rather than a veto.
+          // has nothing near it speaks against it. Near another of its tips the
+          // point may be hidden behind that finger: no penalty there.
           int silent = 0;
           for (int c = 0; c < nc; ++c) {
             if (idx[c] >= 0 || cams[c]->ToCamera(p)[2] <= 0) continue;
-            if (cams[c]->InImage(cams[c]->Project(p), 5)) ++silent;
+            const cv::Point2d q = cams[c]->Project(p);
+            if (!cams[c]->InImage(q, 5)) continue;
+            bool near_other = false;
+            for (const auto& d : det[c]) near_other |= cv::norm(d.px - q) < o.occlusion_px;
+            if (!near_other) ++silent;
           }
           double history = 1.0;
           for (const auto& pr : predicted) history = std::min(history, cv::norm(cv::Vec3d(p - pr)) / std::max(1e-9, o.history_gate_mm));
           // Lower is better: reprojection, fewer views, far from every track.
-          h.cost = t->rms_px / o.max_reprojection_px - 0.6 * (h.views - 2) + 0.5 * history + 0.7 * silent;
+          // A finger points down into the glass or along it, never up out of it:
+          // two views of different fingers give directions that often do.
+          double implausible = 0;
+          if (const auto dir = DirectionOf(cams, det, h); dir && (*dir)[2] > std::sin(15 * CV_PI / 180)) implausible = 1;
+          h.cost = t->rms_px / o.max_reprojection_px - 0.6 * (h.views - 2) + 0.5 * history + 0.7 * silent + 0.7 * implausible;
           hyps.push_back(std::move(h));
         }
   // One assignment: the set of hypotheses sharing no detection that
@@ -162,37 +218,7 @@ std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cams,
   search(0, 0.0);
   std::vector<Fingertip3d> out;
   for (int h : best_set) out.push_back(hyps[h]);
-  // The finger's 3D direction: each view's image direction spans a plane
-  // with its camera centre; two planes cross along the finger.
-  for (auto& f : out) {
-    std::vector<cv::Vec3d> normals;
-    for (int c = 0; c < nc; ++c) {
-      if (f.detection[c] < 0) continue;
-      const ViewDetection& d = det[c][f.detection[c]];
-      const double a = d.yaw_deg * CV_PI / 180;
-      const cv::Vec3d r1 = cams[c]->RayInDisplay(d.px);
-      const cv::Vec3d r0 = cams[c]->RayInDisplay(d.px - 20.0 * cv::Point2d(std::cos(a), std::sin(a)));  // towards the knuckle
-      cv::Vec3d n = r0.cross(r1);
-      if (cv::norm(n) > 1e-9) normals.push_back(n / cv::norm(n));
-    }
-    if (normals.size() < 2) continue;
-    cv::Vec3d dir = normals[0].cross(normals[1]);
-    if (cv::norm(dir) < 0.05) continue;  // planes nearly parallel: no direction
-    dir /= cv::norm(dir);
-    // Knuckle to tip: in the first view, the knuckle (the tip minus dir)
-    // must lie where that camera saw the finger come from.
-    for (int c = 0; c < nc; ++c) {
-      if (f.detection[c] < 0) continue;
-      const ViewDetection& d = det[c][f.detection[c]];
-      const cv::Point3d& p = f.point_in_display;
-      const cv::Point2d k = cams[c]->Project(cv::Point3d(p.x - 30 * dir[0], p.y - 30 * dir[1], p.z - 30 * dir[2]));
-      const cv::Point2d back = k - d.px;
-      const double a = d.yaw_deg * CV_PI / 180;
-      if (back.x * std::cos(a) + back.y * std::sin(a) > 0) dir = -dir;  // the knuckle lay ahead of the tip: flip
-      break;
-    }
-    f.direction = dir;
-  }
+  for (auto& f : out) f.direction = DirectionOf(cams, det, f);
   return out;
 }
 

@@ -37,6 +37,7 @@ struct CorrespondenceOptions {
   double max_ray_gap_mm = 6;      // two rays that miss each other by more do not meet
   double max_reprojection_px = 4;
   double history_gate_mm = 30;    // a predicted track position within this pulls a hypothesis
+  double occlusion_px = 40;       // a camera silent about a point this near one of its tips may just not see it
   void Check() const;
 };
 

@@ -8,7 +8,8 @@
 namespace mt::track {
 
 void TrackerOptions::Check() const {
-  if (!(touch_mm >= 0) || !(hysteresis_mm >= 0) || !(gate_mm > 0) || max_missed_frames < 0 || confirm_frames < 1 ||
+  if (!(touch_mm >= 0) || !(hysteresis_mm >= 0) || !(gate_mm > 0) || max_missed_frames < 0 || report_missed_frames < 0 ||
+      confirm_frames < 1 ||
       !(smoothing > 0 && smoothing <= 1))
     throw std::invalid_argument("tracker options out of range");
 }
@@ -140,7 +141,7 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     const double z = t.tip.position.z;
     if (t.tip.touching) t.tip.touching = z <= options_.touch_mm + options_.hysteresis_mm;
     else t.tip.touching = z <= options_.touch_mm;
-    if (t.hits >= options_.confirm_frames) out.push_back(t.tip);
+    if (t.hits >= options_.confirm_frames && t.tip.missed_frames <= options_.report_missed_frames) out.push_back(t.tip);
   }
   return out;
 }

@@ -20,7 +20,8 @@ struct TrackerOptions {
   double hysteresis_mm = 1.5;     // ... and released only above touch_mm + this
   double gate_mm = 25;            // a measurement farther than this from a track's prediction is not it
   double angle_weight_mm_per_deg = 0.3;  // direction disagreement counts like this much distance
-  int max_missed_frames = 6;      // a track not seen for longer ends
+  int max_missed_frames = 30;     // a track not seen for longer ends (its id is kept until then)
+  int report_missed_frames = 3;   // ... but it is reported, by prediction, only this long
   int confirm_frames = 2;         // a new track is reported after this many frames in a row
   double smoothing = 0.6;         // weight of the measurement in each update (0..1]
   void Check() const;
