@@ -1,20 +1,46 @@
 #include "engine/mirror/mirror_geometry.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include <opencv2/calib3d.hpp>
 
 namespace mt::mirror {
 
 MirrorGeometry::MirrorGeometry(CameraModel camera, DisplayGeometry display)
     : camera_(std::move(camera)), display_(display), center_(camera_.CenterInDisplay()) {
+  // The tables in two batched OpenCV calls (one undistortPoints, one
+  // projectPoints): per pixel they cost 0.1 s per camera, longer under a sanitizer.
   const int cols = camera_.image_size.width / kTableStepPx + 1, rows = camera_.image_size.height / kTableStepPx + 1;
   mirror_deg_.create(rows, cols);
   depression_rad_.create(rows, cols);
+  std::vector<cv::Point2d> px, norm;
   for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < cols; ++c) {
-      cv::Point2d px(c * kTableStepPx, r * kTableStepPx);
-      mirror_deg_(r, c) = static_cast<float>(MirrorDirectionDeg(px));
-      depression_rad_(r, c) = static_cast<float>(DepressionRad(px));
-    }
+    for (int c = 0; c < cols; ++c) px.emplace_back(c * kTableStepPx, r * kTableStepPx);
+  cv::undistortPoints(px, norm, camera_.camera_matrix, camera_.distortion);
+  std::vector<cv::Point3d> above, on;
+  std::vector<int> index;
+  for (size_t i = 0; i < px.size(); ++i) {
+    cv::Vec3d d = camera_.cam_from_display_R.t() * cv::Vec3d(norm[i].x, norm[i].y, 1.0);
+    d /= cv::norm(d);
+    const int r = static_cast<int>(i) / cols, c = static_cast<int>(i) % cols;
+    depression_rad_(r, c) = static_cast<float>(std::asin(std::clamp(-d[2], -1.0, 1.0)));
+    mirror_deg_(r, c) = 0;
+    if (d[2] >= -1e-9) continue;
+    const cv::Vec3d g = center_ + (-center_[2] / d[2]) * d;
+    above.emplace_back(g[0], g[1], 5.0);
+    on.emplace_back(g[0], g[1], 0.0);
+    index.push_back(static_cast<int>(i));
+  }
+  if (index.empty()) return;
+  std::vector<cv::Point3d> both = above;
+  both.insert(both.end(), on.begin(), on.end());
+  const std::vector<cv::Point2d> proj = camera_.Project(both);
+  for (size_t k = 0; k < index.size(); ++k) {
+    const cv::Point2d down = proj[index.size() + k] - proj[k];
+    const int r = index[k] / cols, c = index[k] % cols;
+    mirror_deg_(r, c) = down.y > 1e-9 ? static_cast<float>(std::atan(down.x / down.y) * 180.0 / CV_PI) : 0.f;
+  }
 }
 
 std::optional<MirrorPoint> MirrorGeometry::Triangulate(const cv::Point2d& finger_px,

@@ -22,13 +22,13 @@ struct CmdResult {
   std::string out, err;
 };
 
-CmdResult Exec(const std::string& args) {
+CmdResult Exec(const std::string& args, const std::string& env = "") {
   // one file per call: ctest runs several of these test processes at once
   static int calls = 0;
   const std::string err_file = (std::filesystem::temp_directory_path() /
                                 ("mt_cli_test_err_" + std::to_string(::getpid()) + "_" + std::to_string(calls++) + ".txt"))
                                    .string();
-  const std::string cmd = std::string(MT_EXE) + " " + args + " 2>" + err_file;
+  const std::string cmd = env + (env.empty() ? "" : " ") + std::string(MT_EXE) + " " + args + " 2>" + err_file;
   CmdResult r;
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf;
@@ -286,7 +286,9 @@ TEST(CliHand, BadInputExitsTwo) {
 TEST(CliHand, LiveWithoutACameraSaysSo) {
   // No depth camera on a build machine: one clear line, exit 2, no file.
   const auto dir = mt::testing::TempDir();
-  const CmdResult r = Exec("hand --live --seconds 1 --out " + (dir / "f.csv").string());
+  // OpenNI2 unloads its drivers at exit: their allocations show up as leaks
+  // of an "<unknown module>" that no suppression by library can name.
+  const CmdResult r = Exec("hand --live --seconds 1 --out " + (dir / "f.csv").string(), "LSAN_OPTIONS=detect_leaks=0");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(r.err.find("openni2:any: no depth camera") != std::string::npos ||
               r.err.find("openni2:any: this build has no OpenNI2") != std::string::npos)

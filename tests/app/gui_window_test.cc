@@ -37,15 +37,19 @@ TEST(GuiWindow, OpensUnderXvfbAndKeepsRunning) {
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   const auto shot = std::filesystem::path(MT_BINARY_DIR) / "gui_window.png";
   std::filesystem::remove(shot);
-  // the program runs 6 s; the screenshot is taken at 4 s, while it is running
+  // The program runs 16 s; screenshots are taken every 2 s from 4 s on until
+  // one shows the window drawn (a sanitizer build starts far slower), while
+  // it is still running; then it is left to finish.
   std::ostringstream run;  // (a stream: GCC 12 warns falsely on long operator+ chains)
   // Under LeakSanitizer the GL driver's own allocations show up as leaks of an
   // "<unknown module>": the driver is unloaded at exit, so they cannot be
   // told apart by library. The same app code is leak-checked offscreen by
   // the snapshot tests; here only the window's life is tested.
   run << "bash -c 'LSAN_OPTIONS=detect_leaks=0 DISPLAY=" << d << " " << MT_EXE
-      << " gui --seconds 6 > /dev/null 2>&1 & pid=$!; sleep 4; DISPLAY="
-      << d << " import -window root " << shot.string() << "; wait $pid'";
+      << " gui --seconds 16 > /dev/null 2>&1 & pid=$!; sleep 4; for i in $(seq 1 5); do DISPLAY="
+      << d << " import -window root " << shot.string()
+      << "; kill -0 $pid || exit 3; [ \"$(convert " << shot.string()
+      << " -format %[fx:standard_deviation] info:)\" != 0 ] && break; sleep 2; done; wait $pid'";
   const int status = std::system(run.str().c_str());
   kill(xvfb, SIGTERM);
   waitpid(xvfb, nullptr, 0);
