@@ -380,3 +380,20 @@ TEST(CliTrack, OscdumpReceivesTuioBundles) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliBench, TimesTheTrackerAndItsBaselinesInOneRun) {
+  const CmdResult r = Exec("bench --frames 4 --seconds 0.2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(LastLine(r.out));
+  for (const char* k : {"multires_fps", "fullres_fps", "opencv_fps", "multires_p50_ms", "multires_p99_ms", "hand_fps_320x240"})
+    EXPECT_GT(j[k].get<double>(), 0) << k;
+  EXPECT_EQ(j["cameras"], 3);
+  EXPECT_EQ(j["width"], 640);
+  EXPECT_EQ(j["height"], 480);
+  EXPECT_LE(j["multires_p50_ms"].get<double>(), j["multires_p99_ms"].get<double>());
+  EXPECT_EQ(Exec("bench --session /no/such/session").code, 2);
+}
+
+}  // namespace
