@@ -111,9 +111,7 @@ void DrawCalibrationOverlay(AppState& app, int cam, const widgets::ImageView& v,
 }
 
 void DrawCalibrationPanel(AppState& app, ImVec2 pos, ImVec2 size) {
-  ImGui::SetNextWindowPos(pos);
-  ImGui::SetNextWindowSize(size);
-  ImGui::Begin("Calibration", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  BeginFixedPanel("Calibration", pos, size);
   CalibrationSession& s = app.calibration_session();
   ImGui::TextWrapped("Click each box point in every camera (a magnifier follows the cursor; clicks snap to the dot), "
                      "then the mirror images, then the display corners. Drag a click to correct it. Clicks save to %s.",

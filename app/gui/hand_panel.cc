@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "app/gui/hand_panel.h"
+#include "app/gui/panels.h"
 
 namespace mt::gui {
 
@@ -140,10 +141,7 @@ void DrawHand3d(HandState& st, ImVec2 p0, ImVec2 size) {
 }  // namespace
 
 void DrawHandPanel(HandState& st, ImVec2 pos, ImVec2 size) {
-  ImGui::SetNextWindowPos(pos);
-  ImGui::SetNextWindowSize(size);
-  ImGui::Begin("Hand tracker", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
-                                            ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+  BeginFixedPanel("Hand tracker", pos, size, ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
   if (ImGui::Button(st.playing() ? "Pause" : "Play ")) st.SetPlaying(!st.playing());
   ImGui::SameLine();
   if (ImGui::Button("<")) st.SetPlaying(false), st.Seek(st.frame_index() - 1);

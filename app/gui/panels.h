@@ -8,6 +8,14 @@
 
 namespace mt::gui {
 
+// A window pinned at pos with size (the layouts compute both): no moving,
+// resizing or collapsing; `extra` adds flags (e.g. no scrollbar).
+inline bool BeginFixedPanel(const char* name, ImVec2 pos, ImVec2 size, ImGuiWindowFlags extra = 0) {
+  ImGui::SetNextWindowPos(pos);
+  ImGui::SetNextWindowSize(size);
+  return ImGui::Begin(name, nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse | extra);
+}
+
 // Top bar: playback, frame slider, frame rates, source.
 void DrawStatusPanel(AppState& app, ImVec2 pos, ImVec2 size);
 // One camera's image with zoom, pan, pixel read-out and overlays.

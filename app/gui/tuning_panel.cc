@@ -7,9 +7,7 @@
 namespace mt::gui {
 
 void DrawTuningPanel(AppState& app, ImVec2 pos, ImVec2 size) {
-  ImGui::SetNextWindowPos(pos);
-  ImGui::SetNextWindowSize(size);
-  ImGui::Begin("Tuning", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  BeginFixedPanel("Tuning", pos, size);
   if (app.has_groundtruth()) {
     const mirror::DetectionScore s = app.FrameScore();
     ImGui::Text("this frame: recall %.2f  precision %.2f  (%d of %d tips, %d detections)", s.Recall(), s.Precision(), s.matched,

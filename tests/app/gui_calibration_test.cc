@@ -49,24 +49,34 @@ struct Gui {
     Frame(app, layout, at, true);
     Frame(app, layout, at, false);
   }
+  // Two frames without input: ImGui settles window sizes on the first.
+  void Settle(AppState& app, Layout layout) {
+    Frame(app, layout, ImVec2(-1, -1), false);
+    Frame(app, layout, ImVec2(-1, -1), false);
+  }
   std::unique_ptr<OffscreenBackend> backend;
 };
 
-TEST(GuiCalibration, ClickEveryPointInEveryPaneThenSolve) {
-  const auto dir = testing::TempDir();
+// A paused, synchronous app whose screen repeats.
+AppOptions Offscreen() {
   AppOptions o;
-  o.calibration_scene = true;
   o.playing = false;
   o.background_fetch = false;
   o.show_timings = false;
+  return o;
+}
+
+TEST(GuiCalibration, ClickEveryPointInEveryPaneThenSolve) {
+  const auto dir = testing::TempDir();
+  AppOptions o = Offscreen();
+  o.calibration_scene = true;
   o.clicks_path = (dir / "clicks.json").string();
   o.calibration_path = (dir / "calibration.yaml").string();
   Gui gui;
   AppState app(o);
   app.Seek(0);
   const Layout L = Layout::kCalibrate;
-  gui.Frame(app, L, ImVec2(-1, -1), false);
-  gui.Frame(app, L, ImVec2(-1, -1), false);
+  gui.Settle(app, L);
   // Where the simulator says each point is (what a careful user sees).
   sim::ClickOptions co;
   co.noise_px = 0;
@@ -165,16 +175,11 @@ TEST(GuiCalibration, ClickEveryPointInEveryPaneThenSolve) {
 }
 
 TEST(GuiTuning, MovingASliderChangesTheDetectionsOnThePausedFrame) {
-  AppOptions o;
-  o.playing = false;
-  o.background_fetch = false;
-  o.show_timings = false;
   Gui gui;
-  AppState app(o);
+  AppState app(Offscreen());
   app.Seek(45);
   const Layout L = Layout::kTuning;
-  gui.Frame(app, L, ImVec2(-1, -1), false);
-  gui.Frame(app, L, ImVec2(-1, -1), false);
+  gui.Settle(app, L);
   auto count = [&] {
     size_t n = 0;
     for (int c = 0; c < 3; ++c) n += app.stages(c).low_joined.size() * 1000 + app.stages(c).detections.size();
