@@ -15,7 +15,7 @@ if(MIRRORTRACK_GUI)
             gui/water_surface.cc gui/hand_state.cc gui/hand_panel.cc gui/calib_state.cc gui/calibration_panel.cc
             gui/tuning_panel.cc gui/view3d_panel.cc
             gui/camera_panel.cc gui/display_map_panel.cc gui/layout.cc gui/gui_main.cc cli_gui.cc
-    DEPS mt_cli mt_sim mt_hand mt_mirror mt_calib mt_pipeline mt_widgets PkgConfig::OSMESA glfw
+    DEPS mt_cli mt_sim mt_hand mt_mirror mt_calib mt_pipeline mt_track mt_widgets PkgConfig::OSMESA glfw
     PCH <imgui.h> <opencv2/core.hpp> <string> <vector>)
   target_link_libraries(mirrortrack PRIVATE mt_gui)
   target_compile_definitions(mirrortrack PRIVATE MT_WITH_GUI)

@@ -166,6 +166,24 @@ void AppState::Detect(bool rerun) {
     }
     stages_[c] = rerun ? detectors_[c]->Rerun(img, detector_options_) : detectors_[c]->Process(img);
   }
+  // The 3D stages on what the panes show (a re-run of a paused frame does not
+  // advance the tracks).
+  if (!calibration_ || rerun) return;
+  if (!tracker_) {
+    try {
+      tracker_ = std::make_unique<pipeline::MirrorPipeline>(*calibration_, camera_names_, pipeline::MirrorPipelineOptions{});
+    } catch (const std::exception&) {
+      return;  // a camera without calibration: no 3D
+    }
+  }
+  std::vector<std::vector<mirror::Detection>> det;
+  for (const auto& st : stages_) det.push_back(st.detections);
+  tracks_ = tracker_->ProcessDetections(frame_index_, frame_index_ / std::max(1.0, fps()), std::move(det)).tracks;
+  for (const auto& t : tracks_) {
+    auto& tr = track_trails_[t.id];
+    tr.emplace_back(t.position.x, t.position.y, t.position.z);
+    while (tr.size() > 30) tr.pop_front();
+  }
 }
 
 void AppState::SetDetectorOptions(const mirror::DetectorOptions& o) {

@@ -12,6 +12,7 @@
 #include "app/gui/frame_pump.h"
 #include "engine/mirror/detection_score.h"
 #include "engine/mirror/detector.h"
+#include "engine/pipeline/mirror_pipeline.h"
 #include "engine/pipeline/settings.h"
 #include <deque>
 #include <map>
@@ -120,8 +121,11 @@ class AppState {
   // 3D view: the box's marks and each ground-truth tip's recent path.
   const std::vector<cv::Point3d>& box_points() const { return box_points_; }
   const std::map<int, std::deque<cv::Vec3d>>& trails() const { return trails_; }
+  // The tracker's own 3D fingertips on the shown frame, and their recent paths.
+  const std::vector<track::TrackedTip>& tracks() const { return tracks_; }
+  const std::map<int, std::deque<cv::Vec3d>>& track_trails() const { return track_trails_; }
   // 3D view orbit
-  float view_yaw_deg = -30, view_pitch_deg = 35, view_distance_mm = 900;
+  float view_yaw_deg = -30, view_pitch_deg = 35, view_distance_mm = 620;
   const AppOptions& options() const { return options_; }
   // Live cameras: recording every shown frame set to a session directory.
   bool live() const { return live_; }
@@ -161,6 +165,9 @@ class AppState {
   std::vector<TipInDisplay> tips_;
   mirror::DetectorOptions detector_options_;
   std::vector<std::unique_ptr<mirror::CameraDetector>> detectors_;
+  std::unique_ptr<pipeline::MirrorPipeline> tracker_;  // the 3D stages on the detections shown
+  std::vector<track::TrackedTip> tracks_;
+  std::map<int, std::deque<cv::Vec3d>> track_trails_;
   std::vector<mirror::DetectorStages> stages_;
   std::unique_ptr<CalibrationSession> calib_;
   std::vector<cv::Point3d> box_points_;

@@ -134,7 +134,17 @@ std::vector<SnapshotView> RenderSnapshots(int width, int height) {
     render("camera_" + app.camera_names()[c], Layout::kCamera, c);
   render("display_map", Layout::kDisplayMap, 0);
   render("tuning", Layout::kTuning, 0);
-  render("view_3d", Layout::k3d, 0);
+  {
+    // The 3D view of tracks needs their history: frames 30..45 in order.
+    AppState v3(o);
+    for (int f = 30; f <= 45; ++f) v3.Seek(f);
+    for (int i = 0; i < 2; ++i) {
+      backend.NewFrame();
+      DrawUi(v3, backend.Size(), Layout::k3d, 0);
+      backend.EndFrame();
+    }
+    views.push_back({"view_3d", backend.ReadPixels()});
+  }
   {
     // The calibration workflow on the rig with the box: the box points of
     // every camera clicked where the simulator says they are, the first

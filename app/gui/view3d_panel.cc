@@ -75,27 +75,37 @@ void Draw3dPanel(AppState& app, ImVec2 pos, ImVec2 size) {
     ImVec2 s;
     if (o.Screen({p.x, p.y, p.z}, &s)) dl->AddCircleFilled(s, 2, IM_COL32(200, 200, 200, 200));
   }
-  // Fingertips with trails and pointing direction, red touching, green hovering.
-  for (const auto& [id, trail] : app.trails()) {
+  // The tracker's fingertips: spheres with their trails, height and pointing
+  // direction, red touching, green hovering.
+  for (const auto& [id, trail] : app.track_trails())
     for (size_t i = 1; i < trail.size(); ++i)
       Line3(dl, o, trail[i - 1], trail[i], IM_COL32(120, 160, 255, static_cast<int>(60 + 190 * i / trail.size())), 1.5f);
-  }
-  for (const TipInDisplay& t : app.tips()) {
+  for (const auto& t : app.tracks()) {
     ImVec2 s, g;
-    const cv::Vec3d p(t.x_mm, t.y_mm, t.z_mm);
+    const cv::Vec3d p(t.position.x, t.position.y, t.position.z);
     if (!o.Screen(p, &s)) continue;
     const ImU32 col = t.touching ? IM_COL32(255, 80, 60, 255) : IM_COL32(80, 230, 120, 255);
-    if (o.Screen({t.x_mm, t.y_mm, 0}, &g)) dl->AddLine(s, g, IM_COL32(150, 150, 150, 160));  // height above the glass
-    const double a = t.yaw_deg * CV_PI / 180;
-    Line3(dl, o, p - 40.0 * cv::Vec3d(std::cos(a), std::sin(a), 0), p, col, 2.f);
+    if (o.Screen({p[0], p[1], 0}, &g)) dl->AddLine(s, g, IM_COL32(150, 150, 150, 160));  // height above the glass
+    if (t.has_direction) {
+      const double a = t.yaw_deg * CV_PI / 180, e = t.pitch_deg * CV_PI / 180;
+      Line3(dl, o, p - 40.0 * cv::Vec3d(std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), -std::sin(e)), p, col, 2.f);
+    }
     dl->AddCircleFilled(s, 7, col, 20);
     dl->AddCircleFilled(ImVec2(s.x - 2, s.y - 2), 3, IM_COL32(255, 255, 255, 160), 12);
     char label[48];
-    std::snprintf(label, sizeof label, "%d  z %.1f mm", t.id, t.z_mm);
+    std::snprintf(label, sizeof label, "%d  z %.1f mm", t.id, p[2]);
     dl->AddText(ImVec2(s.x + 9, s.y - 7), col, label);
   }
-  dl->AddText(ImVec2(p0.x + 8, p0.y + 6), IM_COL32(200, 210, 230, 255),
-              "fingertips: ground truth (the tracker's own 3D tips are not built yet)   drag: orbit  wheel: zoom");
+  // The ground truth, when there is one: hollow rings to compare with.
+  if (app.show_groundtruth)
+    for (const TipInDisplay& t : app.tips()) {
+      ImVec2 s;
+      if (o.Screen({t.x_mm, t.y_mm, t.z_mm}, &s)) dl->AddCircle(s, 10, IM_COL32(255, 255, 255, 140), 20, 1.5f);
+    }
+  char head[160];
+  std::snprintf(head, sizeof head, "%zu tracked fingertips (filled), ground truth (rings)   drag: orbit  wheel: zoom",
+                app.tracks().size());
+  dl->AddText(ImVec2(p0.x + 8, p0.y + 6), IM_COL32(200, 210, 230, 255), head);
   dl->PopClipRect();
   ImGui::End();
 }
