@@ -2,11 +2,13 @@
 
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <memory>
 
 #include "app/cli_common.h"
 #include "engine/core/error.h"
 #include "engine/hand/hand_tracker.h"
+#include "engine/hand/tip_score.h"
 #include "engine/io/csv.h"
 #include "engine/io/depth_camera.h"
 #include "engine/io/session.h"
@@ -71,8 +73,9 @@ int RunHand(const HandArgs& a) {
   // Scored against the session's ground truth when it has some: a tip is
   // found when one of ours lies within 10 px, named right when that one has
   // its name.
-  int truths = 0, found = 0, named_right = 0, false_tips = 0;
-  double error_sum = 0;
+  hand::TipScore score;
+  std::map<int, std::vector<hand::TrueTip>> truth_by_frame;
+  for (const auto& g : s.depth_groundtruth) truth_by_frame[g.frame].push_back({hand::FingerIndex(g.finger), {g.u, g.v}});
   ProgressBar bar("hand");
   for (int f = 0; f < s.info.frames; ++f) {
     bar.Update(f, s.info.frames);
@@ -88,25 +91,7 @@ int RunHand(const HandArgs& a) {
     with_hand += !r.tips.empty();
     for (const auto& t : r.tips)
       rows.push_back({f, hand::kFingers[t.finger], t.px.x, t.px.y, t.point_mm.x, t.point_mm.y, t.point_mm.z});
-    if (!s.depth_groundtruth.empty()) {
-      std::vector<char> used(r.tips.size(), 0);
-      for (const auto& g : s.depth_groundtruth) {
-        if (g.frame != f) continue;
-        ++truths;
-        int best = -1;
-        double best_d = 10.0;
-        for (size_t i = 0; i < r.tips.size(); ++i) {
-          const double d = cv::norm(r.tips[i].px - cv::Point2d(g.u, g.v));
-          if (!used[i] && d <= best_d) best_d = d, best = static_cast<int>(i);
-        }
-        if (best < 0) continue;
-        used[best] = 1;
-        ++found;
-        error_sum += best_d;
-        named_right += g.finger == hand::kFingers[r.tips[best].finger];
-      }
-      for (char u : used) false_tips += !u;
-    }
+    if (!s.depth_groundtruth.empty()) score.Add(hand::ScoreTips(r.tips, truth_by_frame[f]));
   }
   bar.Update(s.info.frames, s.info.frames);
   const int processed = s.info.frames - missing;
@@ -120,12 +105,12 @@ int RunHand(const HandArgs& a) {
                             {"frames_with_hand", with_hand},
                             {"tips", rows.size()},
                             {"tracker_ms_per_frame", tracker_ms / processed}};
-  if (truths > 0)
-    summary["groundtruth"] = {{"tips", truths},
-                              {"found_within_10px", static_cast<double>(found) / truths},
-                              {"named_right", found ? static_cast<double>(named_right) / found : 0.0},
-                              {"mean_error_px", found ? error_sum / found : 0.0},
-                              {"false_tips_per_frame", static_cast<double>(false_tips) / processed}};
+  if (score.truths > 0)
+    summary["groundtruth"] = {{"tips", score.truths},
+                              {"found_within_10px", score.Found()},
+                              {"named_right", score.Named()},
+                              {"mean_error_px", score.MeanErrorPx()},
+                              {"false_tips_per_frame", score.FalsePerFrame()}};
   PrintSummary(summary);
   return 0;
 }

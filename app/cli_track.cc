@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <random>
 
@@ -58,6 +59,11 @@ TrackRun Run(const TrackArgs& a, bool want_score) {
     throw InputError(a.session + "/groundtruth_cameras.csv", "", "--oracle-views needs the per-camera ground truth");
   std::mt19937_64 rng(1);
   std::normal_distribution<double> noise(0, std::max(0.0, a.oracle_noise_px));
+  // The ground truth by frame, read once (the oracle looks it up every frame).
+  std::map<int, std::vector<const GroundTruthViewRow*>> views_by_frame;
+  std::map<int, std::map<int, const GroundTruthTipRow*>> tips_by_frame;
+  for (const auto& v : s.groundtruth_views) views_by_frame[v.frame].push_back(&v);
+  for (const auto& g : s.groundtruth) tips_by_frame[g.frame][g.id] = &g;
 
   TrackRun r;
   SessionSource src(a.session);
@@ -77,23 +83,17 @@ TrackRun Run(const TrackArgs& a, bool want_score) {
     const pipeline::MirrorFrameResult* res;
     if (a.oracle_noise_px >= 0) {
       std::vector<std::vector<mirror::Detection>> det(s.info.cameras.size());
-      for (const auto& v : s.groundtruth_views) {
-        if (v.frame != f || v.hidden) continue;
-        const size_t c = std::find(s.info.cameras.begin(), s.info.cameras.end(), v.camera) - s.info.cameras.begin();
+      for (const GroundTruthViewRow* v : views_by_frame[f]) {
+        if (v->hidden) continue;
+        const size_t c = std::find(s.info.cameras.begin(), s.info.cameras.end(), v->camera) - s.info.cameras.begin();
         if (c >= det.size() || !set.frames[c].ok()) continue;
         mirror::Detection d;
-        d.tip_px = {v.u + noise(rng), v.v + noise(rng)};
+        d.tip_px = {v->u + noise(rng), v->v + noise(rng)};
         d.score = 1;
         // The image direction of the finger, from the ground truth's yaw and pitch.
-        for (const auto& g : s.groundtruth)
-          if (g.frame == f && g.id == v.id) {
-            const CameraModel& m = cal->Find(s.info.cameras[c])->model;
-            const double yaw = g.yaw_deg * CV_PI / 180, pitch = g.pitch_deg * CV_PI / 180;
-            const cv::Point3d tip(g.x_mm, g.y_mm, g.z_mm);
-            const cv::Point3d dir(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), -std::sin(pitch));
-            const cv::Point2d k = m.Project(tip - 20 * dir), t = m.Project(tip);
-            d.yaw_deg = std::atan2(t.y - k.y, t.x - k.x) * 180 / CV_PI;
-          }
+        if (const auto g = tips_by_frame[f].find(v->id); g != tips_by_frame[f].end())
+          d.yaw_deg = track::ImageYawDeg(cal->Find(s.info.cameras[c])->model, {g->second->x_mm, g->second->y_mm, g->second->z_mm},
+                                         track::DirectionFromAngles(g->second->yaw_deg, g->second->pitch_deg));
         det[c].push_back(d);
       }
       res = &pipe.ProcessDetections(f, set.time_s, std::move(det));

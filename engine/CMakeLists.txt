@@ -42,7 +42,7 @@ mt_add_library(mt_mirror
   DEPS mt_io opencv_imgproc)
 
 mt_add_library(mt_hand
-  SOURCES hand/skin_model.cc hand/hand_tracker.cc hand/markers.cc
+  SOURCES hand/skin_model.cc hand/hand_tracker.cc hand/markers.cc hand/tip_score.cc
   DEPS mt_io opencv_imgproc)
 
 mt_add_library(mt_track

@@ -8,6 +8,14 @@
 
 namespace mt::gui {
 
+namespace {
+// A tip's last second of motion (30 frames), for the 3D view.
+void AppendTrail(std::deque<cv::Vec3d>& trail, const cv::Vec3d& p) {
+  trail.push_back(p);
+  while (trail.size() > 30) trail.pop_front();
+}
+}  // namespace
+
 AppState::AppState(const AppOptions& o) : options_(o), playing_(o.playing) {
   if (!o.devices.empty()) {
     std::vector<LiveCameraOptions> cams;
@@ -154,6 +162,7 @@ void AppState::Show(FrameSet set) {
     textures_[c].Upload(img.data, img.cols, img.rows, img.channels(), static_cast<int>(img.step));
   }
   ComputeMarks();
+  for (const auto& t : tips_) AppendTrail(trails_[t.id], {t.x_mm, t.y_mm, t.z_mm});
   Detect(false);
 }
 
@@ -179,11 +188,7 @@ void AppState::Detect(bool rerun) {
   std::vector<std::vector<mirror::Detection>> det;
   for (const auto& st : stages_) det.push_back(st.detections);
   tracks_ = tracker_->ProcessDetections(frame_index_, frame_index_ / std::max(1.0, fps()), std::move(det)).tracks;
-  for (const auto& t : tracks_) {
-    auto& tr = track_trails_[t.id];
-    tr.emplace_back(t.position.x, t.position.y, t.position.z);
-    while (tr.size() > 30) tr.pop_front();
-  }
+  for (const auto& t : tracks_) AppendTrail(track_trails_[t.id], {t.position.x, t.position.y, t.position.z});
 }
 
 void AppState::SetDetectorOptions(const mirror::DetectorOptions& o) {
@@ -232,17 +237,6 @@ CalibrationSession& AppState::calibration_session() {
 void AppState::ComputeMarks() {
   for (auto& m : marks_) m.clear();
   tips_.clear();
-  struct TrailUpdate {
-    AppState* a;
-    ~TrailUpdate() {
-      // Each tip's last second of motion, for the 3D view.
-      for (const auto& t : a->tips_) {
-        auto& tr = a->trails_[t.id];
-        tr.emplace_back(t.x_mm, t.y_mm, t.z_mm);
-        while (tr.size() > 30) tr.pop_front();
-      }
-    }
-  } trail_update{this};
   if (sim_) {
     const sim::SceneState s = sim_->StateAt(frame_index_);
     for (const auto& f : s.fingers) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 
 #include <imgui.h>
@@ -120,14 +121,17 @@ std::vector<SnapshotView> RenderSnapshots(int width, int height) {
   AppState app(o);
   app.Seek(45);
   std::vector<SnapshotView> views;
-  auto render = [&](const std::string& name, Layout layout, int cam) {
+  auto capture = [&](const std::string& name, const std::function<void()>& draw) {
     // two frames: ImGui settles window sizes on the first
     for (int i = 0; i < 2; ++i) {
       backend.NewFrame();
-      DrawUi(app, backend.Size(), layout, cam);
+      draw();
       backend.EndFrame();
     }
     views.push_back({name, backend.ReadPixels()});
+  };
+  auto render = [&](const std::string& name, Layout layout, int cam) {
+    capture(name, [&] { DrawUi(app, backend.Size(), layout, cam); });
   };
   render("overview", Layout::kOverview, 0);
   for (int c = 0; c < static_cast<int>(app.camera_names().size()); ++c)
@@ -138,12 +142,7 @@ std::vector<SnapshotView> RenderSnapshots(int width, int height) {
     // The 3D view of tracks needs their history: frames 30..45 in order.
     AppState v3(o);
     for (int f = 30; f <= 45; ++f) v3.Seek(f);
-    for (int i = 0; i < 2; ++i) {
-      backend.NewFrame();
-      DrawUi(v3, backend.Size(), Layout::k3d, 0);
-      backend.EndFrame();
-    }
-    views.push_back({"view_3d", backend.ReadPixels()});
+    capture("view_3d", [&] { DrawUi(v3, backend.Size(), Layout::k3d, 0); });
   }
   {
     // The calibration workflow on the rig with the box: the box points of
@@ -163,12 +162,7 @@ std::vector<SnapshotView> RenderSnapshots(int width, int height) {
       for (int i = 0; i < s.GroupSize(ClickGroup::kPoints); ++i) s.Set(c, {ClickGroup::kPoints, i}, t.points[i]);
       for (int i = 0; i < 6; ++i) s.Set(c, {ClickGroup::kReflections, i}, t.reflections[i]);
     }
-    for (int i = 0; i < 2; ++i) {
-      backend.NewFrame();
-      DrawUi(cal, backend.Size(), Layout::kCalibrate, 0);
-      backend.EndFrame();
-    }
-    views.push_back({"calibrate", backend.ReadPixels()});
+    capture("calibrate", [&] { DrawUi(cal, backend.Size(), Layout::kCalibrate, 0); });
   }
   // The hand tracker on the simulated depth hand, tracked over frames 30..45
   // at a fixed 30 frames/s so its smoothing and the water's ripples repeat.
@@ -178,12 +172,7 @@ std::vector<SnapshotView> RenderSnapshots(int width, int height) {
     hand.Seek(f);
     hand.Update(f / 30.0);
   }
-  for (int i = 0; i < 2; ++i) {
-    backend.NewFrame();
-    DrawHandPanel(hand, ImVec2(0, 0), backend.Size());
-    backend.EndFrame();
-  }
-  views.push_back({"hand", backend.ReadPixels()});
+  capture("hand", [&] { DrawHandPanel(hand, ImVec2(0, 0), backend.Size()); });
   return views;
 }
 

@@ -1,4 +1,6 @@
 #include <cstdio>
+#include <iterator>
+#include <utility>
 
 #include "app/gui/panels.h"
 #include "engine/core/error.h"
@@ -15,22 +17,13 @@ void DrawTuningPanel(AppState& app, ImVec2 pos, ImVec2 size) {
   }
   // Overlays of every stage.
   StageOverlays& o = app.overlays;
-  ImGui::Checkbox("interest", &o.interest);
-  ImGui::SameLine();
-  ImGui::Checkbox("edges", &o.edges);
-  ImGui::SameLine();
-  ImGui::Checkbox("regions", &o.regions);
-  ImGui::SameLine();
-  ImGui::Checkbox("lines", &o.lines);
-  ImGui::Checkbox("joins", &o.joins);
-  ImGui::SameLine();
-  ImGui::Checkbox("pairs", &o.pairs);
-  ImGui::SameLine();
-  ImGui::Checkbox("windows", &o.windows);
-  ImGui::SameLine();
-  ImGui::Checkbox("canny", &o.canny);
-  ImGui::SameLine();
-  ImGui::Checkbox("tips", &o.tips);
+  const std::pair<const char*, bool*> toggles[] = {{"interest", &o.interest}, {"edges", &o.edges},   {"regions", &o.regions},
+                                                   {"lines", &o.lines},       {"joins", &o.joins},   {"pairs", &o.pairs},
+                                                   {"windows", &o.windows},   {"canny", &o.canny},   {"tips", &o.tips}};
+  for (size_t i = 0; i < std::size(toggles); ++i) {
+    if (i != 0 && i != 4) ImGui::SameLine();  // two rows, as before
+    ImGui::Checkbox(toggles[i].first, toggles[i].second);
+  }
   // Per camera: stage counts and times.
   for (size_t c = 0; c < app.camera_names().size(); ++c) {
     const auto& st = app.stages(static_cast<int>(c));

@@ -42,8 +42,9 @@ EdgeLine Shifted(EdgeLine l, double ox, double oy) {
   return l;
 }
 
-// Signed, thinned vertical edges: |dI/dx| above the threshold and a maximum
-// along its row, inside the mask (if any).
+// Thinned vertical edges: |dI/dx| above the threshold and a maximum along its
+// row, inside the mask (if any). Unsigned (all +1): the background behind a
+// finger changes brightness along it, and with it the edge's sign.
 void VerticalEdges(const cv::Mat& gx, const cv::Mat& mask, double threshold, cv::Mat& sign, cv::Mat& strength) {
   sign.create(gx.size(), CV_8S);
   sign.setTo(0);
@@ -51,14 +52,12 @@ void VerticalEdges(const cv::Mat& gx, const cv::Mat& mask, double threshold, cv:
   const int w = gx.cols;
   for (int y = 0; y < gx.rows; ++y) {
     const int16_t* g = strength.ptr<int16_t>(y);
-    const int16_t* s = gx.ptr<int16_t>(y);
     const uint8_t* m = mask.empty() ? nullptr : mask.ptr<uint8_t>(y);
     int8_t* out = sign.ptr<int8_t>(y);
     for (int x = 1; x + 1 < w; ++x) {
       if (g[x] < threshold || (m && !m[x])) continue;
       if (g[x] < g[x - 1] || g[x] <= g[x + 1]) continue;
-      out[x] = 1;  // unsigned: the background behind a finger changes brightness along it
-      (void)s;
+      out[x] = 1;
     }
   }
 }
@@ -96,19 +95,22 @@ void CameraDetector::Reset() {
   before_last_ = State{};
 }
 
+void CameraDetector::CopyState(const State& from, State& to) {
+  // copyTo reuses `to`'s buffers: no allocation per frame once sizes settle.
+  from.background.copyTo(to.background);
+  from.previous.copyTo(to.previous);
+  to.last_tips_px = from.last_tips_px;
+}
+
 const DetectorStages& CameraDetector::Process(const cv::Mat& image) {
-  before_last_.background = state_.background.empty() ? cv::Mat() : state_.background.clone();
-  before_last_.previous = state_.previous.empty() ? cv::Mat() : state_.previous.clone();
-  before_last_.last_tips_px = state_.last_tips_px;
+  CopyState(state_, before_last_);  // what Rerun starts from
   return Run(image, state_);
 }
 
 const DetectorStages& CameraDetector::Rerun(const cv::Mat& image, const DetectorOptions& options) {
   SetOptions(options);
   State s;
-  s.background = before_last_.background.empty() ? cv::Mat() : before_last_.background.clone();
-  s.previous = before_last_.previous.empty() ? cv::Mat() : before_last_.previous.clone();
-  s.last_tips_px = before_last_.last_tips_px;
+  CopyState(before_last_, s);
   Run(image, s);
   return stages_;
 }

@@ -91,6 +91,7 @@ class CameraDetector {
     cv::Mat previous;     // CV_8U low resolution
     std::vector<cv::Point2d> last_tips_px;
   };
+  static void CopyState(const State& from, State& to);
   const DetectorStages& Run(const cv::Mat& image, State& state);
   void Interest(State& state);
   void LowResLines();

@@ -178,8 +178,8 @@ std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cams,
           // Lower is better: reprojection, fewer views, far from every track.
           // A finger points down into the glass or along it, never up out of it:
           // two views of different fingers give directions that often do.
-          double implausible = 0;
-          if (const auto dir = DirectionOf(cams, det, h); dir && (*dir)[2] > std::sin(15 * CV_PI / 180)) implausible = 1;
+          h.direction = DirectionOf(cams, det, h);
+          const double implausible = h.direction && (*h.direction)[2] > std::sin(15 * CV_PI / 180) ? 1 : 0;
           h.cost = t->rms_px / o.max_reprojection_px - 0.6 * (h.views - 2) + 0.5 * history + 0.7 * silent + 0.7 * implausible;
           hyps.push_back(std::move(h));
         }
@@ -218,7 +218,6 @@ std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cams,
   search(0, 0.0);
   std::vector<Fingertip3d> out;
   for (int h : best_set) out.push_back(hyps[h]);
-  for (auto& f : out) f.direction = DirectionOf(cams, det, f);
   return out;
 }
 

@@ -19,6 +19,16 @@ void DirectionAngles(const cv::Vec3d& d, double* yaw_deg, double* pitch_deg) {
   *pitch_deg = std::asin(std::clamp(-d[2], -1.0, 1.0)) * 180 / CV_PI;
 }
 
+cv::Vec3d DirectionFromAngles(double yaw_deg, double pitch_deg) {
+  const double yaw = yaw_deg * CV_PI / 180, pitch = pitch_deg * CV_PI / 180;
+  return {std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), -std::sin(pitch)};
+}
+
+double ImageYawDeg(const CameraModel& camera, const cv::Point3d& tip, const cv::Vec3d& dir) {
+  const cv::Point2d k = camera.Project(tip - 20 * cv::Point3d(dir[0], dir[1], dir[2])), t = camera.Project(tip);
+  return std::atan2(t.y - k.y, t.x - k.x) * 180 / CV_PI;
+}
+
 namespace {
 double AngleDiff(double a, double b) {
   double d = std::fmod(a - b + 540.0, 360.0) - 180.0;

@@ -11,6 +11,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "engine/core/camera.h"
 #include "engine/stereo/correspondence.h"
 
 namespace mt::track {
@@ -62,5 +63,10 @@ class FingertipTracker {
 // yaw (deg, display frame, atan2(dy, dx)) and pitch (deg down into the glass)
 // of a unit direction knuckle to tip.
 void DirectionAngles(const cv::Vec3d& dir, double* yaw_deg, double* pitch_deg);
+// The inverse: the unit direction of a finger with that yaw and pitch.
+cv::Vec3d DirectionFromAngles(double yaw_deg, double pitch_deg);
+// Where a camera sees that finger point, knuckle to tip, as an image angle
+// atan2(dy, dx) (deg): the detector's yaw_deg for a finger ending at tip.
+double ImageYawDeg(const CameraModel& camera, const cv::Point3d& tip_in_display, const cv::Vec3d& dir);
 
 }  // namespace mt::track

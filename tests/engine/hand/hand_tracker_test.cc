@@ -1,6 +1,7 @@
 // The hand tracker on simulated depth sessions with exact ground truth and on
 // real depth frames (RealSense SR305, NYU).
 #include "engine/hand/hand_tracker.h"
+#include "engine/hand/tip_score.h"
 
 #include <cstdio>
 #include <fstream>
@@ -14,63 +15,40 @@
 namespace mt::hand {
 namespace {
 
-struct SimScore {
-  int truths = 0, found = 0, named_right = 0, false_tips = 0, frames = 0;
-  double error_sum = 0;
-  double Found() const { return truths ? static_cast<double>(found) / truths : 0; }
-  double Named() const { return found ? static_cast<double>(named_right) / found : 0; }
-  double MeanError() const { return found ? error_sum / found : 0; }
-  double FalsePerFrame() const { return frames ? static_cast<double>(false_tips) / frames : 0; }
-};
-
-SimScore RunSim(const sim::DepthHandOptions& o, int frames, HandOptions options = {}) {
+TipScore RunSim(const sim::DepthHandOptions& o, int frames, HandOptions options = {}) {
   sim::DepthHandScene scene(o);
   HandTracker tracker(options, scene.Intrinsics(), 1.0);
-  SimScore s;
+  TipScore s;
   for (int f = 0; f < frames; ++f) {
     sim::DepthHandState st = scene.At(f / 30.0);
     cv::Mat color, depth;
     scene.Render(st, f, &color, &depth);
     const HandResult& r = tracker.Process(color, depth);
-    std::vector<char> used(r.tips.size(), 0);
-    ++s.frames;
+    std::vector<TrueTip> truth;
     for (int k = 0; k < 5; ++k) {
-      cv::Point2d truth = scene.Project(st.tips[k]);
-      if (truth.x < 0 || truth.y < 0 || truth.x >= color.cols || truth.y >= color.rows) continue;
-      ++s.truths;
-      int best = -1;
-      double best_d = 10.0;
-      for (size_t i = 0; i < r.tips.size(); ++i) {
-        double d = cv::norm(r.tips[i].px - truth);
-        if (!used[i] && d <= best_d) best_d = d, best = static_cast<int>(i);
-      }
-      if (best < 0) continue;
-      used[best] = 1;
-      ++s.found;
-      s.error_sum += best_d;
-      s.named_right += r.tips[best].finger == k;
+      const cv::Point2d t = scene.Project(st.tips[k]);
+      if (t.x >= 0 && t.y >= 0 && t.x < color.cols && t.y < color.rows) truth.push_back({k, t});
     }
-    for (char u : used) s.false_tips += !u;
+    s.Add(ScoreTips(r.tips, truth));
   }
   return s;
 }
 
 TEST(HandTracker, SimulatedDepthSessions) {
-  SimScore total;
+  TipScore total;
   for (uint64_t seed : {1, 2, 3, 4}) {
     sim::DepthHandOptions o;
     o.seed = seed;
-    SimScore s = RunSim(o, 300);
+    const TipScore s = RunSim(o, 300);
     std::printf("seed %d: found %.3f named %.3f mean error %.2f px false %.2f/frame\n", static_cast<int>(seed),
-                s.Found(), s.Named(), s.MeanError(), s.FalsePerFrame());
-    total.truths += s.truths, total.found += s.found, total.named_right += s.named_right;
-    total.false_tips += s.false_tips, total.frames += s.frames, total.error_sum += s.error_sum;
+                s.Found(), s.Named(), s.MeanErrorPx(), s.FalsePerFrame());
+    total.Add(s);
   }
   std::printf("all: found %.3f named %.3f mean error %.2f px false %.2f/frame\n", total.Found(), total.Named(),
-              total.MeanError(), total.FalsePerFrame());
+              total.MeanErrorPx(), total.FalsePerFrame());
   EXPECT_GE(total.Found(), 0.95);
   EXPECT_GE(total.Named(), 0.95);
-  EXPECT_LE(total.MeanError(), 3.0);
+  EXPECT_LE(total.MeanErrorPx(), 3.0);
   EXPECT_LE(total.FalsePerFrame(), 0.2);
 }
 

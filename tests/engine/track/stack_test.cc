@@ -41,11 +41,8 @@ StackResult RunStack(const std::string& dir, double noise_px, uint64_t seed) {
       if (v.frame != f || v.hidden) continue;
       const size_t c = std::find(s.info.cameras.begin(), s.info.cameras.end(), v.camera) - s.info.cameras.begin();
       const auto& g = gt[v.id];
-      const double yaw = g.yaw_deg * CV_PI / 180, pitch = g.pitch_deg * CV_PI / 180;
-      const cv::Point3d tip(g.x_mm, g.y_mm, g.z_mm);
-      const cv::Point3d dir(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), -std::sin(pitch));
-      const cv::Point2d a = cams[c]->Project(tip - 20 * dir), b = cams[c]->Project(tip);
-      det[c].push_back({{v.u + noise(rng), v.v + noise(rng)}, std::atan2(b.y - a.y, b.x - a.x) * 180 / CV_PI, 1});
+      const double image_yaw = track::ImageYawDeg(*cams[c], {g.x_mm, g.y_mm, g.z_mm}, track::DirectionFromAngles(g.yaw_deg, g.pitch_deg));
+      det[c].push_back({{v.u + noise(rng), v.v + noise(rng)}, image_yaw, 1});
     }
     const double t = f / s.info.fps;
     const auto tracks = tracker.Update(t, stereo::Correspond(cams, det, s.calibration->display, tracker.Predict(t), {}));
