@@ -1,7 +1,7 @@
 # The command line is built on the engine alone; the GUI parts join it when
 # MIRRORTRACK_GUI is on.
 mt_add_library(mt_cli
-  SOURCES cli_common.cc cli_simulate.cc cli_calibrate.cc cli_record.cc cli_hand.cc cli_track.cc cli_bench.cc
+  SOURCES cli_common.cc cli_simulate.cc cli_calibrate.cc cli_record.cc cli_hand.cc cli_track.cc cli_bench.cc cli_train.cc
   DEPS mt_sim mt_calib mt_pipeline CLI11::CLI11 nlohmann_json::nlohmann_json
   PCH <CLI/CLI.hpp> <nlohmann/json.hpp> <opencv2/core.hpp>)
 

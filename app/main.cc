@@ -9,6 +9,7 @@
 #include "app/cli_calibrate.h"
 #include "app/cli_hand.h"
 #include "app/cli_track.h"
+#include "app/cli_train.h"
 #include "app/cli_bench.h"
 #include "app/cli_record.h"
 #include "app/cli_simulate.h"
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   mt::cli::AddCalibrateCommand(app, exit_code);
   mt::cli::AddHandCommand(app, exit_code);
   mt::cli::AddTrackCommands(app, exit_code);
+  mt::cli::AddTrainCommand(app, exit_code);
   mt::cli::AddBenchCommand(app, exit_code);
   mt::cli::AddRecordCommand(app, exit_code);
   mt::cli::AddSimulateCommand(app, exit_code);

@@ -51,5 +51,5 @@ mt_add_library(mt_track
 
 # The one place that wires stages together: settings for all of them.
 mt_add_library(mt_pipeline
-  SOURCES pipeline/settings.cc pipeline/mirror_pipeline.cc
+  SOURCES pipeline/settings.cc pipeline/mirror_pipeline.cc pipeline/train.cc
   DEPS mt_mirror mt_hand mt_track)
