@@ -62,6 +62,60 @@ void VerticalEdges(const cv::Mat& gx, const cv::Mat& mask, double threshold, cv:
   }
 }
 
+// The rounded lower ends ("cups") of the edge curves in a Canny map: a point
+// of a curve lower than every point within k steps along it, with the curve
+// rising by at least `rise` k steps away on both sides, one side left of it
+// and one right. A fingertip's silhouette ends in one; straight edges and
+// corners do not. Sub-pixel by a parabola through the curve near the bottom.
+struct Cup {
+  cv::Point2d p;
+  double spread = 0;  // horizontal distance between the two points k steps away
+};
+std::vector<Cup> FindCups(const cv::Mat& edges, int k, double rise) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(edges, contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+  std::vector<Cup> cups;
+  for (const auto& c : contours) {
+    const int n = static_cast<int>(c.size());
+    if (n < 2 * k + 1) continue;
+    auto at = [&](int i) { return c[((i % n) + n) % n]; };
+    for (int i = 0; i < n; ++i) {
+      const int y = c[i].y;
+      bool lowest = true;
+      for (int j = 1; j <= k && lowest; ++j) lowest = at(i + j).y <= y && at(i - j).y <= y;
+      if (!lowest) continue;
+      const cv::Point a = at(i - k), b = at(i + k);
+      if (y - a.y < rise || y - b.y < rise || (a.x - c[i].x) * (b.x - c[i].x) >= 0) continue;
+      // The flat bottom of a cup gives a run of equal points: keep its middle.
+      int run_l = 0, run_r = 0;
+      while (run_l < k && at(i - run_l - 1).y == y) ++run_l;
+      while (run_r < k && at(i + run_r + 1).y == y) ++run_r;
+      if (run_l > run_r + 1 || run_r > run_l + 1) continue;  // not the middle of the run
+      // Parabola y = a u^2 + b u + c through the curve within k/2 steps.
+      double s[5] = {0, 0, 0, 0, 0}, t[3] = {0, 0, 0};
+      const int h = std::max(2, k / 2);
+      for (int j = -h; j <= h; ++j) {
+        const cv::Point q = at(i + j);
+        const double u = q.x - c[i].x, v = q.y;
+        double pw = 1;
+        for (int e = 0; e < 5; ++e) s[e] += pw, pw *= u;
+        t[0] += v, t[1] += u * v, t[2] += u * u * v;
+      }
+      cv::Matx33d A(s[4], s[3], s[2], s[3], s[2], s[1], s[2], s[1], s[0]);
+      cv::Vec3d coef;
+      cv::Point2d tip(c[i].x, c[i].y);
+      if (cv::solve(A, cv::Vec3d(t[2], t[1], t[0]), coef, cv::DECOMP_SVD) && coef[0] < -1e-4) {
+        const double u = std::clamp(-coef[1] / (2 * coef[0]), -1.0 * h, 1.0 * h);
+        tip = {c[i].x + u, coef[2] + coef[1] * u + coef[0] * u * u};
+      }
+      bool dup = false;
+      for (const auto& q : cups) dup |= cv::norm(q.p - tip) < 2.0;
+      if (!dup) cups.push_back({tip, std::abs(static_cast<double>(a.x - b.x))});
+    }
+  }
+  return cups;
+}
+
 }  // namespace
 
 cv::Mat DownscaleGrey(const cv::Mat& image, int factor) {
@@ -300,6 +354,34 @@ void CameraDetector::LowResLines() {
       add_window(finger, p.reflection_end_px.y);
     }
   }
+  // Fingers whose edges the pairing missed (a finger pointing at the camera
+  // shows no long sides): the rounded lower ends of the low-resolution
+  // Canny curves inside the interest areas, of a fingertip's width where
+  // they stand on the glass, each get a window too.
+  if (!geometry) return;
+  cv::Mat low_canny;
+  cv::Canny(st.low_grey, low_canny, options_.canny_low_grey * kSobelPerGrey * 0.5,
+            options_.canny_high_grey * kSobelPerGrey * 0.5, 3, true);
+  low_canny &= st.interest;
+  const size_t paired_windows = st.low_fingers.size();
+  for (const Cup& cup : FindCups(low_canny, 3, 1.0)) {
+    const cv::Point2d p = cup.p * f + cv::Point2d((f - 1) * 0.5, (f - 1) * 0.5);
+    auto g = geometry->GlassPoint(p);
+    if (!g) continue;
+    const double w = typical_mm * geometry->PxPerMm(*g);
+    if (w < 3 || cup.spread * f > 1.6 * w) continue;
+    bool covered = false;
+    for (size_t i = 0; i < paired_windows && !covered; ++i) covered = st.low_fingers[i].roi.contains(p);
+    if (covered) continue;
+    LowResFinger finger;
+    finger.width_px = w;
+    finger.left.b = p.x - 0.5 * w;
+    finger.right.b = p.x + 0.5 * w;
+    finger.left.y0 = finger.right.y0 = p.y - 2 * w;
+    finger.left.y1 = finger.right.y1 = p.y - 0.25 * w;
+    finger.from_cup = true;
+    add_window(finger, p.y + w);
+  }
 }
 
 void CameraDetector::HighRes(const cv::Mat& image) {
@@ -362,6 +444,24 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     double x_l = left.X(y_end), x_r = right.X(y_end);
     double width_px = x_r - x_l;
     if (width_px < 3) continue;
+    // The tip: the cup of the finger's silhouette nearest where its two
+    // edges end (the rounded end lies about a quarter width below that).
+    const cv::Point2d expect(0.5 * (x_l + x_r), y_end + 0.25 * width_px);
+    std::optional<cv::Point2d> cup_tip;
+    {
+      double best = 1e9;
+      const int k = std::clamp(cvRound(0.4 * width_px), 4, 16);
+      const double rise = std::max(1.5, 0.08 * width_px);
+      for (const Cup& cup : FindCups(edges, k, rise)) {
+        const cv::Point2d p = cup.p + cv::Point2d(roi.x, roi.y);
+        const double dx = std::abs(p.x - expect.x), dy = p.y - expect.y;
+        if (dx > 0.75 * width_px || dy < -0.75 * width_px || dy > 1.25 * width_px) continue;
+        if (cup.spread > 2.0 * width_px) continue;  // a wide dip of the background, not a fingertip
+        const double cost = std::hypot(dx, dy);
+        if (cost < best) best = cost, cup_tip = p;
+      }
+    }
+    if (!cup_tip && finger.from_cup) continue;  // its only evidence is the rounded end
     int y_from = cvFloor(std::min(left.y1, right.y1) - 0.25 * width_px) - roi.y;
     int y_to = roi.height - 1;
     y_from = std::clamp(y_from, 0, edges.rows - 1);
@@ -386,10 +486,16 @@ void CameraDetector::HighRes(const cv::Mat& image) {
         break;
       }
     }
-    if (bottom.size() < 3) continue;
+    if (bottom.size() < 3 && !cup_tip) continue;
+    cv::Point2d tip;
+    bool convex = false;
+    if (cup_tip) {
+      tip = *cup_tip;
+      convex = true;
+    } else {
     auto lowest = std::max_element(bottom.begin(), bottom.end(),
                                    [](const cv::Point2d& a, const cv::Point2d& b) { return a.y < b.y; });
-    cv::Point2d tip = *lowest;
+    tip = *lowest;
     // Parabola through the columns around the lowest one.
     double half = std::max(2.0, width_px * 0.25);
     cv::Mat A, B;
@@ -399,7 +505,6 @@ void CameraDetector::HighRes(const cv::Mat& image) {
       A.push_back(cv::Mat(cv::Matx13d(u * u, u, 1.0)));
       B.push_back(p.y);
     }
-    bool convex = false;
     if (A.rows >= 4) {
       cv::Mat coef;
       if (cv::solve(A.reshape(1, A.rows), B, coef, cv::DECOMP_SVD)) {
@@ -413,6 +518,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     }
     // With one edge only, the rounded end is the evidence the finger is there.
     if (finger.single_edge && (!convex || std::abs(tip.x - lowest->x) >= half)) continue;
+    }
     // The tip point closest to the glass lies r (1 - cos(depression)) above
     // the silhouette's lowest point (the finger's rounded end seen from above).
     if (geometry) {
@@ -427,10 +533,9 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     d.yaw_deg = std::atan2(1.0, m) * 180.0 / CV_PI;
     d.width_px = width_px;
     double found = columns > 0 ? static_cast<double>(bottom.size()) / columns : 0.0;
-    const ReflectionPair& pa = st.low_pairs[finger.left_pair];
-    const ReflectionPair& pb = st.low_pairs[finger.right_pair];
-    d.score = std::clamp(1.0 - 0.2 * (pa.cost + pb.cost) - 0.4 * (1.0 - found) - (finger.single_edge ? 0.2 : 0.0),
-                         0.0, 1.0);
+    const double pair_cost = finger.from_cup ? 1.0
+                                             : st.low_pairs[finger.left_pair].cost + st.low_pairs[finger.right_pair].cost;
+    d.score = std::clamp(1.0 - 0.2 * pair_cost - 0.4 * (1.0 - found) - (finger.single_edge ? 0.2 : 0.0), 0.0, 1.0);
     d.left_pair = finger.left_pair;
     d.right_pair = finger.right_pair;
     if (d.score < options_.min_score) continue;

@@ -6,8 +6,11 @@
 // resolution, only inside windows around those pairs: Canny with
 // non-maximum suppression, lines again (horizontal ones dropped),
 // finger/reflection pairs, then each finger's two edges give the fingertip
-// (the silhouette's lowest point, corrected to the tip point closest to the
-// glass) and its pointing direction.
+// (the rounded lower end of its Canny outline nearest where the edges end;
+// failing that, the lowest silhouette point between them; corrected to the
+// tip point closest to the glass) and its pointing direction. Fingers whose
+// sides the pairing missed get windows from the rounded lower ends of the
+// low-resolution Canny curves, where they are a fingertip's width.
 //
 // Stateful: the background model and last frame's tips carry over between
 // frames of one camera. Every stage's output stays readable for overlays.
@@ -43,6 +46,7 @@ struct LowResFinger {
   EdgeLine left, right;                  // full-resolution coordinates
   double width_px = 0;
   bool single_edge = false;              // the other edge is a guess of typical width
+  bool from_cup = false;                 // no paired edges: a rounded lower end of a low-resolution curve
   cv::Rect roi;                          // its high-resolution window
 };
 

@@ -397,3 +397,24 @@ TEST(CliBench, TimesTheTrackerAndItsBaselinesInOneRun) {
 }
 
 }  // namespace
+
+TEST(CliTrain, WritesSettingsThatTrackReadsAndRefusesSessionsWithoutTruth) {
+  const auto dir = mt::testing::TempDir();
+  const std::string s = (dir / "s").string(), d = (dir / "d").string(), out = (dir / "trained.yaml").string();
+  ASSERT_EQ(Exec("simulate --out " + s + " --frames 4 --seed 5").code, 0);
+  ASSERT_EQ(Exec("simulate --kind depth --out " + d + " --frames 3").code, 0);
+  CmdResult r = Exec("train " + s + " " + d + " --out " + out + " --rounds 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(LastLine(r.out));
+  EXPECT_EQ(j["command"], "train");
+  ASSERT_EQ(j["sessions"].size(), 2u);
+  EXPECT_GE(j["sessions"][0]["score_after"].get<double>(), j["sessions"][0]["score_before"].get<double>());
+  EXPECT_TRUE(j["sessions"][1].contains("named_after"));
+  r = Exec("track " + s + " --out " + (dir / "tracks.csv").string() + " --settings " + out);
+  EXPECT_EQ(r.code, 0) << r.err;
+  std::filesystem::remove(dir / "s" / "groundtruth_cameras.csv");
+  r = Exec("train " + s + " --out " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("groundtruth_cameras.csv"), std::string::npos) << r.err;
+  EXPECT_EQ(Exec("train --out " + out).code, 2);  // no session
+}
