@@ -358,7 +358,7 @@ void CameraDetector::LowResLines() {
   // shows no long sides): the rounded lower ends of the low-resolution
   // Canny curves inside the interest areas, of a fingertip's width where
   // they stand on the glass, each get a window too.
-  if (!geometry) return;
+  if (!geometry || options_.curve_end_windows < 0.5) return;
   cv::Mat low_canny;
   cv::Canny(st.low_grey, low_canny, options_.canny_low_grey * kSobelPerGrey * 0.5,
             options_.canny_high_grey * kSobelPerGrey * 0.5, 3, true);
@@ -380,7 +380,9 @@ void CameraDetector::LowResLines() {
     finger.left.y0 = finger.right.y0 = p.y - 2 * w;
     finger.left.y1 = finger.right.y1 = p.y - 0.25 * w;
     finger.from_cup = true;
-    add_window(finger, p.y + w);
+    // Only the end itself is looked at: a window of two widths around it.
+    finger.roi = cv::Rect(cv::Point(cvFloor(p.x - w), cvFloor(p.y - w)), cv::Point(cvCeil(p.x + w), cvCeil(p.y + w))) & bounds;
+    if (finger.roi.area() > 0) st.low_fingers.push_back(finger);
   }
 }
 

@@ -49,8 +49,8 @@ DetectionScore RunSession(const std::string& dir, bool verbose) {
 
 // Issue 4's target (>= 95% recall and precision within 6 px, median <= 1.5 px).
 // NOT MET YET, so disabled rather than weakened: on the default simulated
-// session the pipeline measures recall 0.12-0.19, precision 0.03-0.04,
-// median 4.4 px (README "2D finger detection"). Run it by hand with
+// session the pipeline measures recall 0.24, precision 0.06, median 0.86 px
+// (README "2D finger detection"). Run it by hand with
 // --gtest_also_run_disabled_tests (MT_DETECT_SESSION=dir to score a session,
 // MT_VERBOSE=1 for per-frame misses).
 TEST(CameraDetector, DISABLED_FindsSimulatedFingertips) {
