@@ -62,6 +62,29 @@ void VerticalEdges(const cv::Mat& gx, const cv::Mat& mask, double threshold, cv:
   }
 }
 
+// The vertex of the least-squares parabola y = a u^2 + b u + c, u = x -
+// centre.x, through the points within `half` of centre.x, when it opens
+// upwards in the image (a lowest point, a < 0); u is clamped to +-half.
+std::optional<cv::Point2d> ParabolaBottom(const std::vector<cv::Point2d>& points, const cv::Point2d& centre,
+                                          double half) {
+  double s[5] = {0, 0, 0, 0, 0}, t[3] = {0, 0, 0};
+  int n = 0;
+  for (const auto& q : points) {
+    const double u = q.x - centre.x;
+    if (std::abs(u) > half) continue;
+    double pw = 1;
+    for (int e = 0; e < 5; ++e) s[e] += pw, pw *= u;
+    t[0] += q.y, t[1] += u * q.y, t[2] += u * u * q.y;
+    ++n;
+  }
+  if (n < 4) return std::nullopt;
+  const cv::Matx33d A(s[4], s[3], s[2], s[3], s[2], s[1], s[2], s[1], s[0]);
+  cv::Vec3d coef;
+  if (!cv::solve(A, cv::Vec3d(t[2], t[1], t[0]), coef, cv::DECOMP_SVD) || coef[0] >= -1e-4) return std::nullopt;
+  const double u = std::clamp(-coef[1] / (2 * coef[0]), -half, half);
+  return cv::Point2d(centre.x + u, coef[2] + coef[1] * u + coef[0] * u * u);
+}
+
 // The rounded lower ends ("cups") of the edge curves in a Canny map: a point
 // of a curve lower than every point within k steps along it, with the curve
 // rising by at least `rise` k steps away on both sides, one side left of it
@@ -91,23 +114,12 @@ std::vector<Cup> FindCups(const cv::Mat& edges, int k, double rise) {
       while (run_l < k && at(i - run_l - 1).y == y) ++run_l;
       while (run_r < k && at(i + run_r + 1).y == y) ++run_r;
       if (run_l > run_r + 1 || run_r > run_l + 1) continue;  // not the middle of the run
-      // Parabola y = a u^2 + b u + c through the curve within k/2 steps.
-      double s[5] = {0, 0, 0, 0, 0}, t[3] = {0, 0, 0};
+      // Sub-pixel: the parabola through the curve within k/2 steps.
       const int h = std::max(2, k / 2);
-      for (int j = -h; j <= h; ++j) {
-        const cv::Point q = at(i + j);
-        const double u = q.x - c[i].x, v = q.y;
-        double pw = 1;
-        for (int e = 0; e < 5; ++e) s[e] += pw, pw *= u;
-        t[0] += v, t[1] += u * v, t[2] += u * u * v;
-      }
-      cv::Matx33d A(s[4], s[3], s[2], s[3], s[2], s[1], s[2], s[1], s[0]);
-      cv::Vec3d coef;
-      cv::Point2d tip(c[i].x, c[i].y);
-      if (cv::solve(A, cv::Vec3d(t[2], t[1], t[0]), coef, cv::DECOMP_SVD) && coef[0] < -1e-4) {
-        const double u = std::clamp(-coef[1] / (2 * coef[0]), -1.0 * h, 1.0 * h);
-        tip = {c[i].x + u, coef[2] + coef[1] * u + coef[0] * u * u};
-      }
+      std::vector<cv::Point2d> near;
+      for (int j = -h; j <= h; ++j) near.push_back(at(i + j));
+      const cv::Point2d bottom(c[i].x, c[i].y);
+      const cv::Point2d tip = ParabolaBottom(near, bottom, h).value_or(bottom);
       bool dup = false;
       for (const auto& q : cups) dup |= cv::norm(q.p - tip) < 2.0;
       if (!dup) cups.push_back({tip, std::abs(static_cast<double>(a.x - b.x))});
@@ -490,36 +502,18 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     }
     if (bottom.size() < 3 && !cup_tip) continue;
     cv::Point2d tip;
-    bool convex = false;
     if (cup_tip) {
       tip = *cup_tip;
-      convex = true;
     } else {
-    auto lowest = std::max_element(bottom.begin(), bottom.end(),
-                                   [](const cv::Point2d& a, const cv::Point2d& b) { return a.y < b.y; });
-    tip = *lowest;
-    // Parabola through the columns around the lowest one.
-    double half = std::max(2.0, width_px * 0.25);
-    cv::Mat A, B;
-    for (const auto& p : bottom) {
-      if (std::abs(p.x - lowest->x) > half) continue;
-      double u = p.x - lowest->x;
-      A.push_back(cv::Mat(cv::Matx13d(u * u, u, 1.0)));
-      B.push_back(p.y);
-    }
-    if (A.rows >= 4) {
-      cv::Mat coef;
-      if (cv::solve(A.reshape(1, A.rows), B, coef, cv::DECOMP_SVD)) {
-        double a = coef.at<double>(0), b = coef.at<double>(1), c = coef.at<double>(2);
-        if (a < -1e-4) {
-          convex = true;
-          double u = std::clamp(-b / (2 * a), -half, half);
-          tip = {lowest->x + u, c + b * u + a * u * u};
-        }
-      }
-    }
-    // With one edge only, the rounded end is the evidence the finger is there.
-    if (finger.single_edge && (!convex || std::abs(tip.x - lowest->x) >= half)) continue;
+      // The lowest silhouette point, refined by a parabola through the
+      // columns around it.
+      const cv::Point2d lowest = *std::max_element(
+          bottom.begin(), bottom.end(), [](const cv::Point2d& a, const cv::Point2d& b) { return a.y < b.y; });
+      const double half = std::max(2.0, width_px * 0.25);
+      const auto fitted = ParabolaBottom(bottom, lowest, half);
+      // With one edge only, the rounded end is the evidence the finger is there.
+      if (finger.single_edge && (!fitted || std::abs(fitted->x - lowest.x) >= half)) continue;
+      tip = fitted.value_or(lowest);
     }
     // The tip point closest to the glass lies r (1 - cos(depression)) above
     // the silhouette's lowest point (the finger's rounded end seen from above).
