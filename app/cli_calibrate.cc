@@ -68,6 +68,17 @@ int RunCalibrate(const CalibrateArgs& a) {
       std::fprintf(stderr, "mirrortrack: warning: %s: %s[%d] (%s) is %.1f px off the fit: check that click\n",
                    s.camera.c_str(), s.group.c_str(), s.index, s.label.c_str(), s.error_px);
     }
+    nlohmann::json refined = nlohmann::json::object();
+    if (c.refined) {
+      static const char* kNames[8] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2"};
+      const auto& m = c.refinement.model;
+      const double v[8] = {m.camera_matrix(0, 0), m.camera_matrix(1, 1), m.camera_matrix(0, 2), m.camera_matrix(1, 2),
+                           m.distortion[0],       m.distortion[1],       m.distortion[2],       m.distortion[3]};
+      for (int k = 0; k < 8; ++k)
+        refined[kNames[k]] = {{"value", v[k]},
+                              {"sd", k < static_cast<int>(c.refinement.stddev.size()) ? Finite(c.refinement.stddev[k])
+                                                                                      : nlohmann::json(nullptr)}};
+    }
     cams.push_back({{"name", c.name},
                     {"method", c.tsai.coplanar ? "coplanar" : "non-coplanar"},
                     {"points", c.points},
@@ -78,6 +89,8 @@ int RunCalibrate(const CalibrateArgs& a) {
                     {"opencv_rms_px", c.opencv_rms_px},
                     {"converged", c.tsai.converged},
                     {"params", params},
+                    {"focal_from_rig", c.focal_from_rig},
+                    {"refined", refined},
                     {"suspects", suspects}});
   }
   nlohmann::json pairs = nlohmann::json::array();

@@ -1,6 +1,7 @@
 #include "engine/calib/opencv_export.h"
 
 #include <Eigen/Dense>
+#include <opencv2/calib3d.hpp>
 
 namespace mt::calib {
 
@@ -55,6 +56,35 @@ OpenCvExport ToOpenCvModel(const TsaiCamera& t, cv::Size size, const std::string
   for (size_t i = 0; i < cv_px.size(); ++i)
     out.max_model_difference_px = std::max(out.max_model_difference_px, cv::norm(cv_px[i] - tsai_px[i]));
   return out;
+}
+
+TsaiCamera ToTsaiModel(const CameraModel& m, const TsaiCamera& constants) {
+  TsaiCamera t = constants;
+  const double fx = m.camera_matrix(0, 0), fy = m.camera_matrix(1, 1);
+  t.f = fy * t.dpy();
+  t.sx = fx * t.dpx() / t.f;
+  t.cx_px = m.camera_matrix(0, 2);
+  t.cy_px = m.camera_matrix(1, 2);
+  t.SetR(m.cam_from_display_R);
+  t.tx_mm = m.cam_from_display_t[0];
+  t.ty_mm = m.cam_from_display_t[1];
+  t.tz_mm = m.cam_from_display_t[2];
+  // u = d (1 + K |d|^2) in normalised coordinates, K = kappa1 f^2: least
+  // squares over a grid of the image, d from the pixel, u from OpenCV's
+  // inverse of its distortion
+  std::vector<cv::Point2d> grid, und;
+  for (int y = 0; y < m.image_size.height; y += 16)
+    for (int x = 0; x < m.image_size.width; x += 16) grid.emplace_back(x, y);
+  cv::undistortPoints(grid, und, m.camera_matrix, m.distortion);
+  double num = 0, den = 0;
+  for (size_t i = 0; i < grid.size(); ++i) {
+    const cv::Point2d d((grid[i].x - t.cx_px) / fx, (grid[i].y - t.cy_px) / fy);
+    const double r2 = d.dot(d);
+    num += (und[i] - d).dot(d) * r2;
+    den += r2 * r2 * r2;
+  }
+  t.kappa1 = den > 0 ? num / den / (t.f * t.f) : 0;
+  return t;
 }
 
 }  // namespace mt::calib

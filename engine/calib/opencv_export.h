@@ -19,4 +19,10 @@ struct OpenCvExport {
 
 OpenCvExport ToOpenCvModel(const TsaiCamera& tsai, cv::Size image_size, const std::string& name);
 
+// The other way, for a model refined in OpenCV's terms: Tsai's camera with
+// the same R and t, f and sx from fx and fy, the centre, and kappa1 fitted
+// (least squares over the image) to the polynomial distortion. The aspect
+// and tangential terms have no place in Tsai's model and are dropped.
+TsaiCamera ToTsaiModel(const CameraModel& model, const TsaiCamera& constants);
+
 }  // namespace mt::calib

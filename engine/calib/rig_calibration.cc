@@ -89,62 +89,146 @@ StereoPairReport Pair(const CameraModel& a, const CameraModel& b, const CameraCl
 
 }  // namespace
 
+namespace {
+
+double RelativeFocalSd(const TsaiResult& r) {
+  for (size_t i = 0; i < r.param_names.size(); ++i)
+    if (r.param_names[i] == "f" && i < r.stddev.size() && r.params[i] > 0) return r.stddev[i] / r.params[i];
+  return 0;
+}
+
+// f in pixels over the image width: comparable between cameras of any
+// resolution and with or without a data sheet.
+double FocalOverWidth(const TsaiCamera& c, cv::Size image_size) { return c.f / c.dpy() / image_size.width; }
+
+}  // namespace
+
 RigCalibrationResult CalibrateRig(const CalibrationBox& box, const Clicks& clicks, const DisplayGeometry& display,
                                   const RigCalibrationOptions& o) {
   o.Check();
   RigCalibrationResult res;
   res.calibration.display = display;
+  struct Pending {
+    const std::string* name;
+    const CameraClicks* clicks;
+    Gathered gathered;
+    TsaiCamera constants;
+    TsaiOptions options;
+    CameraReport report;
+  };
+  std::vector<Pending> cams;
+  auto solve = [&](Pending& c) {
+    const auto& g = c.gathered;
+    switch (o.method) {
+      case TsaiMethod::kAuto: return CalibrateTsai(g.points, c.constants, c.options);
+      case TsaiMethod::kNonCoplanar: return CalibrateTsaiNonCoplanar(g.points, c.constants, c.options);
+      case TsaiMethod::kCoplanar: return CalibrateTsaiCoplanar(g.points, c.constants, c.options);
+    }
+    return TsaiResult{};
+  };
   for (const auto& [name, cc] : clicks.cameras) {
-    CameraReport rep;
-    rep.name = name;
-    const Gathered g = Gather(box, cc, display, o, name, &rep);
-    const TsaiCamera constants = TsaiCamera::FromSensor(cc.sensor, cc.image_size);
-    TsaiOptions to = o.tsai;
+    Pending c{&name, &cc, {}, TsaiCamera::FromSensor(cc.sensor, cc.image_size), o.tsai, {}};
+    c.report.name = name;
+    c.gathered = Gather(box, cc, display, o, name, &c.report);
     if (!cc.sensor) {
       const double f0 = (cc.image_size.width / 2.0) / std::tan(30 * CV_PI / 180);
       if (o.focal_prior_fraction > 0) {
-        to.focal_prior_px = f0;
-        to.focal_prior_sigma = o.focal_prior_fraction * f0;
+        c.options.focal_prior_px = f0;
+        c.options.focal_prior_sigma = o.focal_prior_fraction * f0;
       }
-      if (o.center_prior_fraction > 0) to.center_prior_sigma_px = o.center_prior_fraction * cc.image_size.width;
+      if (o.center_prior_fraction > 0) c.options.center_prior_sigma_px = o.center_prior_fraction * cc.image_size.width;
     }
-    switch (o.method) {
-      case TsaiMethod::kAuto: rep.tsai = CalibrateTsai(g.points, constants, to); break;
-      case TsaiMethod::kNonCoplanar: rep.tsai = CalibrateTsaiNonCoplanar(g.points, constants, to); break;
-      case TsaiMethod::kCoplanar: rep.tsai = CalibrateTsaiCoplanar(g.points, constants, to); break;
-    }
-    if (!rep.tsai.ok) {
-      res.reason = name + ": " + rep.tsai.reason;
+    c.report.tsai = solve(c);
+    if (!c.report.tsai.ok) {
+      res.reason = name + ": " + c.report.tsai.reason;
       res.failed_camera = name;
-      res.cameras.push_back(std::move(rep));
+      res.cameras.push_back(std::move(c.report));
       return res;
     }
+    cams.push_back(std::move(c));
+  }
+  // The rig's cameras share what one camera's clicks leave open: a camera
+  // that sees a single face of the box cannot separate its focal length
+  // from its distance, so it borrows a prior from the cameras that can
+  // (pooled f over image width, weighted by their precision).
+  if (o.shared_focal_fraction > 0) {
+    double wsum = 0, fsum = 0;
+    for (const auto& c : cams) {
+      const double rel = RelativeFocalSd(c.report.tsai);
+      if (rel <= 0 || rel > o.well_determined_focal_sd) continue;
+      const double w = 1 / (rel * rel);
+      wsum += w;
+      fsum += w * FocalOverWidth(c.report.tsai.camera, c.clicks->image_size);
+    }
+    if (wsum > 0)
+      for (auto& c : cams) {
+        if (RelativeFocalSd(c.report.tsai) <= o.well_determined_focal_sd) continue;
+        const double mean = fsum / wsum * c.clicks->image_size.width * c.constants.dpy();
+        c.options.focal_prior_px = mean;
+        c.options.focal_prior_sigma = o.shared_focal_fraction * mean;
+        TsaiResult again = solve(c);
+        if (again.ok) {
+          c.report.tsai = std::move(again);
+          c.report.focal_from_rig = true;
+        }
+      }
+  }
+  std::vector<OpenCvExport> exported;
+  std::vector<RefineCamera> to_refine;
+  for (auto& c : cams) {
+    exported.push_back(ToOpenCvModel(c.report.tsai.camera, c.clicks->image_size, *c.name));
+    RefineCamera rc{exported.back().model, c.gathered.points, o.refine};
+    rc.start.distortion[4] = 0;  // k3 is not refined
+    if (!c.clicks->sensor) {
+      rc.options.focal_prior_px = c.options.focal_prior_px;
+      rc.options.focal_prior_sigma = c.options.focal_prior_sigma;
+      rc.options.center_prior_sigma_px = c.options.center_prior_sigma_px;
+      rc.options.nominal_center = {c.constants.cx_px, c.constants.cy_px};
+    }
+    to_refine.push_back(std::move(rc));
+  }
+  std::vector<OpenCvRefineResult> refined;
+  if (o.refine_jointly) refined = RefineOpenCvModels(to_refine);
+  for (size_t i = 0; i < cams.size(); ++i) {
+    Pending& c = cams[i];
+    const std::string& name = *c.name;
+    const Gathered& g = c.gathered;
+    CameraReport& rep = c.report;
     for (int s : rep.tsai.suspects) {
       const auto& [group, index] = g.source[s];
       const std::string& label = g.points[s].label;
       rep.suspects.push_back({name, group, index, label.substr(label.rfind(' ') + 1), cv::norm(rep.tsai.residuals_px[s])});
     }
-    const OpenCvExport ex = ToOpenCvModel(rep.tsai.camera, cc.image_size, name);
+    const OpenCvExport& ex = exported[i];
     rep.opencv_model_difference_px = ex.max_model_difference_px;
     std::vector<cv::Point3d> w;
     for (const auto& p : g.points) w.push_back(p.world);
     const std::vector<cv::Point2d> px = ex.model.Project(w);
     double s2 = 0;
-    for (size_t i = 0; i < px.size(); ++i) s2 += (px[i] - g.points[i].pixel).dot(px[i] - g.points[i].pixel);
+    for (size_t k = 0; k < px.size(); ++k) s2 += (px[k] - g.points[k].pixel).dot(px[k] - g.points[k].pixel);
     rep.opencv_rms_px = std::sqrt(s2 / px.size());
     CameraCalibration cal;
     cal.model = ex.model;
+    TsaiCamera t = rep.tsai.camera;
+    // the refinement is kept unless it fits the clicks clearly worse (it
+    // cannot, short of a failed solve; this guards the file)
+    if (!refined.empty() && std::isfinite(refined[i].rms_px) && refined[i].rms_px <= 1.5 * rep.opencv_rms_px + 0.05) {
+      rep.refined = true;
+      rep.refinement = refined[i];
+      rep.opencv_rms_px = refined[i].rms_px;
+      cal.model = refined[i].model;
+      t = ToTsaiModel(cal.model, c.constants);
+    }
     cal.reprojection_rms_px = rep.opencv_rms_px;
-    const TsaiCamera& t = rep.tsai.camera;
     cal.tsai = TsaiSection{t.f, t.kappa1, t.sx, t.cx_px, t.cy_px, t.dx_mm, t.dy_mm};
     res.calibration.cameras.push_back(cal);
     res.cameras.push_back(std::move(rep));
   }
-  const auto& cams = res.calibration.cameras;
-  for (size_t i = 0; i < cams.size(); ++i)
-    for (size_t j = i + 1; j < cams.size(); ++j)
-      res.pairs.push_back(Pair(cams[i].model, cams[j].model, clicks.cameras.at(cams[i].model.name),
-                               clicks.cameras.at(cams[j].model.name)));
+  const auto& models = res.calibration.cameras;
+  for (size_t i = 0; i < models.size(); ++i)
+    for (size_t j = i + 1; j < models.size(); ++j)
+      res.pairs.push_back(Pair(models[i].model, models[j].model, clicks.cameras.at(models[i].model.name),
+                               clicks.cameras.at(models[j].model.name)));
   res.ok = true;
   return res;
 }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/calib/opencv_refine.h"
 #include "engine/calib/tsai.h"
 #include "engine/io/box_file.h"
 #include "engine/io/calibration_file.h"
@@ -29,6 +30,18 @@ struct RigCalibrationOptions {
   // width. They decide only what the clicks leave open. 0 = off.
   double focal_prior_fraction = 0.25;
   double center_prior_fraction = 0.05;
+  // A camera whose focal length the clicks leave open (relative sd above
+  // well_determined_focal_sd: one box face, no display corner) is solved
+  // again with f ~ N(pooled f of the well-determined cameras, this fraction
+  // of it): the rig's webcams are usually one model. 0 = off.
+  double shared_focal_fraction = 0.05;
+  double well_determined_focal_sd = 0.02;
+  // Last, every camera refined in OpenCV's model (second radial term, aspect,
+  // tangential terms under priors) and all cameras together, drawn about
+  // rig-wide f and k1 (opencv_refine.h). The calibration file holds the
+  // refined model; its tsai section is that model in Tsai's terms.
+  bool refine_jointly = true;
+  OpenCvRefineOptions refine;
   void Check() const;
 };
 
@@ -47,6 +60,9 @@ struct CameraReport {
   TsaiResult tsai;
   double opencv_rms_px = 0;            // cv::projectPoints of the exported model against the clicks
   double opencv_model_difference_px = 0;
+  bool focal_from_rig = false;  // solved again with the focal prior pooled from the other cameras
+  bool refined = false;         // the exported model is the joint refinement's
+  OpenCvRefineResult refinement;
   std::vector<SuspectClick> suspects;
 };
 

@@ -44,10 +44,11 @@ Trial RunTrial(uint64_t seed, cv::Vec3d box_size, cv::Point2d box_offset, double
 }
 
 // What holds today on these rigs (0.25 px clicks): with every click group,
-// triangulation over the display volume is better than OpenCV's
-// calibrateCamera on the same clicks, in every case. Not yet met: the
-// issue's <= 0.6 mm and <= 0.5 x OpenCV everywhere (see the printed table);
-// the top camera of this layout sees one face and no display corner.
+// triangulation over the display volume is better than half of OpenCV's
+// calibrateCamera on the same clicks, and within 2.5 mm, in every case; with
+// box points only, better than OpenCV. Not yet met: the issue's <= 0.6 mm
+// everywhere (see the printed table); the top camera of this layout often
+// sees one face and no display corner.
 TEST(CalibrateRig, TriangulatesTheDisplayVolumeBetterThanOpenCV) {
   const struct {
     uint64_t seed;
@@ -59,9 +60,54 @@ TEST(CalibrateRig, TriangulatesTheDisplayVolumeBetterThanOpenCV) {
                {15, {160, 100, 60}, {-15, -20}, 25}, {16, {120, 120, 60}, {5, 5}, 22.5}};
   for (const auto& c : cases) {
     const Trial t = RunTrial(c.seed, c.size, c.offset, c.yaw_deg);
-    EXPECT_LT(t.ours_all, t.cv_all) << "seed " << c.seed;
-    EXPECT_LT(t.ours_all, 10.0) << "seed " << c.seed;
+    EXPECT_LT(t.ours_all, 0.5 * t.cv_all) << "seed " << c.seed;
+    EXPECT_LT(t.ours_all, 2.5) << "seed " << c.seed;
+    EXPECT_LT(t.ours_box, t.cv_box) << "seed " << c.seed;
   }
+}
+
+// A camera that sees a single face of the box and no display corner cannot
+// separate its focal length from its distance (Tsai's f sd is tens of
+// pixels); refined together with the cameras that see two faces, it borrows
+// their f and k1 and lands far closer to the truth than alone.
+TEST(CalibrateRig, AOneFaceCameraBorrowsFromTheRig) {
+  sim::RigOptions ro;
+  ro.seed = 503;  // camera 0 sees one face of this box (a case of a wider sweep)
+  ro.height_mm = 43.57;
+  ro.hfov_deg = 73.1;
+  const sim::Rig rig = sim::MakeRig(ro);
+  const cv::Point2d centre(rig.display.width_mm / 2 + 11.7, rig.display.height_mm / 2 - 9.05);
+  const sim::SimBox box = sim::MakeSimBox(rig.display, {138.69, 116.38, 77.71}, centre, 4, 3, "box", 28.25);
+  sim::ClickOptions co;
+  co.seed = 24;
+  const Clicks clicks = sim::SimulateClicks(rig, box, co);
+  RigCalibrationOptions alone;
+  alone.shared_focal_fraction = 0;
+  alone.refine.shared_focal_fraction = 0;
+  const RigCalibrationResult a = CalibrateRig(box.box, clicks, rig.display, alone);
+  const RigCalibrationResult j = CalibrateRig(box.box, clicks, rig.display, RigCalibrationOptions{});
+  ASSERT_TRUE(a.ok && j.ok);
+  int one_face = -1;
+  for (size_t i = 0; i < j.cameras.size(); ++i)
+    if (j.cameras[i].tsai.coplanar) one_face = static_cast<int>(i);
+  ASSERT_GE(one_face, 0) << "no camera of this rig sees a single face";
+  const double f_true = rig.cameras[one_face].camera_matrix(0, 0);
+  const double f_alone = a.calibration.cameras[one_face].model.camera_matrix(0, 0);
+  const double f_joint = j.calibration.cameras[one_face].model.camera_matrix(0, 0);
+  std::printf("one-face camera f: true %.1f, alone %.1f, with the rig %.1f px\n", f_true, f_alone, f_joint);
+  EXPECT_LT(std::abs(f_joint - f_true), 0.5 * std::abs(f_alone - f_true));
+  EXPECT_TRUE(j.cameras[one_face].focal_from_rig);
+  EXPECT_TRUE(j.cameras[one_face].refined);
+  std::vector<CameraModel> ea, ej;
+  for (const auto& c : a.calibration.cameras) ea.push_back(c.model);
+  for (const auto& c : j.calibration.cameras) ej.push_back(c.model);
+  const double rms_alone = mt::testing::TriangulationRms(rig.cameras, ea, rig.display);
+  const double rms_joint = mt::testing::TriangulationRms(rig.cameras, ej, rig.display);
+  std::printf("triangulation RMS: alone %.3f mm, with the rig %.3f mm\n", rms_alone, rms_joint);
+  EXPECT_LT(rms_joint, rms_alone);
+  // the file's tsai section describes the refined model with the same pose
+  const auto& tsai = *j.calibration.cameras[one_face].tsai;
+  EXPECT_NEAR(tsai.f, j.calibration.cameras[one_face].model.camera_matrix(1, 1), 1e-9);
 }
 
 }  // namespace
