@@ -39,9 +39,10 @@ inline double TriangulationRms(const std::vector<CameraModel>& truth, const std:
 
 // OpenCV's calibrateCamera, one view of known 3D points per camera (which
 // needs an intrinsic guess: a typical webcam's 60 deg field of view, the
-// image centre), default 5-coefficient distortion.
+// image centre), default 5-coefficient distortion unless flags say
+// otherwise (e.g. cv::CALIB_FIX_K3).
 inline std::vector<CameraModel> OpenCvBaseline(const CalibrationBox& box, const Clicks& clicks, const DisplayGeometry& d,
-                                               bool all_groups) {
+                                               bool all_groups, int flags = 0) {
   std::vector<CameraModel> out;
   for (const auto& [name, cc] : clicks.cameras) {
     std::vector<cv::Point3f> obj;
@@ -73,7 +74,7 @@ inline std::vector<CameraModel> OpenCvBaseline(const CalibrationBox& box, const 
     cv::Mat D = cv::Mat::zeros(1, 5, CV_64F);
     std::vector<cv::Mat> rv, tv;
     cv::calibrateCamera(std::vector<std::vector<cv::Point3f>>{obj}, std::vector<std::vector<cv::Point2f>>{img},
-                        cc.image_size, K, D, rv, tv, cv::CALIB_USE_INTRINSIC_GUESS);
+                        cc.image_size, K, D, rv, tv, cv::CALIB_USE_INTRINSIC_GUESS | flags);
     CameraModel m;
     m.name = name;
     m.image_size = cc.image_size;
@@ -86,6 +87,18 @@ inline std::vector<CameraModel> OpenCvBaseline(const CalibrationBox& box, const 
     out.push_back(m);
   }
   return out;
+}
+
+// The best OpenCV does on these clicks over three usual choices of its
+// flags (picked per rig with the truth, which no user could): default,
+// k3 fixed, and k3 fixed with no tangential terms and a fixed aspect ratio.
+inline double BestOpenCvTriangulationRms(const std::vector<CameraModel>& truth, const CalibrationBox& box,
+                                         const Clicks& clicks, const DisplayGeometry& d, bool all_groups) {
+  double best = 1e300;
+  const int choices[3] = {0, cv::CALIB_FIX_K3, cv::CALIB_FIX_K3 | cv::CALIB_ZERO_TANGENT_DIST | cv::CALIB_FIX_ASPECT_RATIO};
+  for (const int flags : choices)
+    best = std::min(best, TriangulationRms(truth, OpenCvBaseline(box, clicks, d, all_groups, flags), d));
+  return best;
 }
 
 }  // namespace mt::testing

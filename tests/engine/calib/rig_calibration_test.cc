@@ -1,6 +1,8 @@
 #include "engine/calib/rig_calibration.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -64,6 +66,64 @@ TEST(CalibrateRig, TriangulatesTheDisplayVolumeBetterThanOpenCV) {
     EXPECT_LT(t.ours_all, 2.5) << "seed " << c.seed;
     EXPECT_LT(t.ours_box, t.cv_box) << "seed " << c.seed;
   }
+}
+
+// Rigs drawn at random: camera height 20-50 mm, field of view 55-75 deg,
+// boxes 110-210 x 80-140 x 40-90 mm turned 10-35 deg and off centre. What
+// holds over them is what a user can expect from a new monitor: against
+// OpenCV's calibrateCamera with its default flags, better with box points
+// only and at most half of it with all groups on every rig; against the best
+// of three flag choices picked per rig with the truth, better in nine
+// calibrations in ten and at most half of it on three rigs in four.
+TEST(CalibrateRig, RandomRigsAgainstOpenCV) {
+  std::vector<double> ours, ratio;
+  int half_of_opencv = 0, better_than_best = 0;
+  const int n = 24;
+  for (int s = 0; s < n; ++s) {
+    std::mt19937_64 rng(2000 + s);
+    std::uniform_real_distribution<double> u(0, 1);
+    sim::RigOptions ro;
+    ro.seed = 700 + s;
+    ro.height_mm = 20 + 30 * u(rng);
+    ro.hfov_deg = 55 + 20 * u(rng);
+    const sim::Rig rig = sim::MakeRig(ro);
+    const cv::Vec3d size(110 + 100 * u(rng), 80 + 60 * u(rng), 40 + 50 * u(rng));
+    const double yaw = 10 + 25 * u(rng);
+    const cv::Point2d centre(rig.display.width_mm / 2 + 60 * (u(rng) - 0.5), rig.display.height_mm / 2 + 50 * (u(rng) - 0.5));
+    const sim::SimBox box = sim::MakeSimBox(rig.display, size, centre, 4, 3, "box", yaw);
+    sim::ClickOptions co;
+    co.seed = 31 * s + 5;
+    const Clicks clicks = sim::SimulateClicks(rig, box, co);
+    double rms[2], cv_rms[2], cv_default[2];
+    for (int all = 0; all < 2; ++all) {
+      RigCalibrationOptions o;
+      o.use_reflections = o.use_display_corners = all != 0;
+      const RigCalibrationResult r = CalibrateRig(box.box, clicks, rig.display, o);
+      ASSERT_TRUE(r.ok) << r.reason;
+      std::vector<CameraModel> est;
+      for (const auto& c : r.calibration.cameras) est.push_back(c.model);
+      rms[all] = mt::testing::TriangulationRms(rig.cameras, est, rig.display);
+      cv_rms[all] = mt::testing::BestOpenCvTriangulationRms(rig.cameras, box.box, clicks, rig.display, all);
+      cv_default[all] = mt::testing::TriangulationRms(
+          rig.cameras, mt::testing::OpenCvBaseline(box.box, clicks, rig.display, all), rig.display);
+    }
+    std::printf("rig %2d h %2.0f fov %2.0f box %3.0fx%3.0fx%2.0f yaw %2.0f: ours all %.3f box %.3f | best opencv all %.3f box %.3f mm\n",
+                s, ro.height_mm, ro.hfov_deg, size[0], size[1], size[2], yaw, rms[1], rms[0], cv_rms[1], cv_rms[0]);
+    EXPECT_LT(rms[0], cv_default[0]) << "rig " << s << ": box points only";
+    EXPECT_LT(rms[1], 0.5 * cv_default[1]) << "rig " << s;
+    better_than_best += rms[0] < cv_rms[0];
+    better_than_best += rms[1] < cv_rms[1];
+    ours.push_back(rms[1]);
+    half_of_opencv += rms[1] <= 0.5 * cv_rms[1];
+  }
+  std::sort(ours.begin(), ours.end());
+  std::printf("all click groups: median %.3f mm, worst %.3f mm, <= 0.6 mm in %d of %d, <= 0.5 x the best OpenCV in %d\n",
+              ours[n / 2], ours.back(), static_cast<int>(std::count_if(ours.begin(), ours.end(), [](double v) { return v <= 0.6; })),
+              n, half_of_opencv);
+  EXPECT_LT(ours[n / 2], 1.0);
+  std::printf("better than the best OpenCV flags in %d of %d calibrations (box only and all groups)\n", better_than_best, 2 * n);
+  EXPECT_GE(half_of_opencv, n * 3 / 4);
+  EXPECT_GE(better_than_best, 2 * n * 9 / 10);
 }
 
 // A camera that sees a single face of the box and no display corner cannot
