@@ -13,7 +13,8 @@ namespace mt::cli {
 namespace {
 
 struct CalibrateArgs {
-  std::string box, clicks, out;
+  std::vector<std::string> boxes, clicks;  // one pair per placement of the box
+  std::string out;
   std::string method = "auto";
   double click_sigma_px = 0.25;
   bool box_only = false;
@@ -24,25 +25,38 @@ struct CalibrateArgs {
 nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 int RunCalibrate(const CalibrateArgs& a) {
-  const CalibrationBox box = ReadBoxFile(a.box);
-  const Clicks clicks = ReadClicksFile(a.clicks, static_cast<int>(box.points_in_display.size()));
+  if (a.boxes.size() != a.clicks.size())
+    throw InputError(a.clicks.empty() ? "--clicks" : a.clicks.back(), "",
+                     "give one --box per --clicks (one pair per placement of the box), got " +
+                         std::to_string(a.boxes.size()) + " and " + std::to_string(a.clicks.size()));
+  std::vector<calib::BoxPlacement> placements;
+  for (size_t k = 0; k < a.boxes.size(); ++k) {
+    calib::BoxPlacement pl;
+    pl.box = ReadBoxFile(a.boxes[k]);
+    pl.clicks = ReadClicksFile(a.clicks[k], static_cast<int>(pl.box.points_in_display.size()));
+    placements.push_back(std::move(pl));
+  }
   DisplayGeometry display;
   bool have_display = false;
   if (a.display.size() == 2) {
     display = {a.display[0], a.display[1]};
     have_display = true;
-  } else if (box.display) {
-    display = *box.display;
-    have_display = true;
+  } else {
+    for (const auto& pl : placements)
+      if (pl.box.display && !have_display) {
+        display = *pl.box.display;
+        have_display = true;
+      }
   }
-  for (const auto& [name, cc] : clicks.cameras) {
-    bool corners = false;
-    for (const auto& c : cc.display_corners) corners = corners || c.has_value();
-    if (corners && !have_display && !a.box_only)
-      throw InputError(a.clicks, "cameras." + name + ".display_corners",
-                       "display corners need the display size: add \"display\" to the box file or pass --display W H");
-    if (cc.image_size.width <= 0) throw InputError(a.clicks, "cameras." + name + ".image_size", "must be positive");
-  }
+  for (size_t k = 0; k < placements.size(); ++k)
+    for (const auto& [name, cc] : placements[k].clicks.cameras) {
+      bool corners = false;
+      for (const auto& c : cc.display_corners) corners = corners || c.has_value();
+      if (corners && !have_display && !a.box_only)
+        throw InputError(a.clicks[k], "cameras." + name + ".display_corners",
+                         "display corners need the display size: add \"display\" to the box file or pass --display W H");
+      if (cc.image_size.width <= 0) throw InputError(a.clicks[k], "cameras." + name + ".image_size", "must be positive");
+    }
   calib::RigCalibrationOptions o;
   o.click_sigma_px = a.click_sigma_px;
   o.use_reflections = o.use_display_corners = !a.box_only;
@@ -50,10 +64,14 @@ int RunCalibrate(const CalibrateArgs& a) {
   o.method = a.method == "non-coplanar" ? calib::TsaiMethod::kNonCoplanar
              : a.method == "coplanar"   ? calib::TsaiMethod::kCoplanar
                                         : calib::TsaiMethod::kAuto;
-  const calib::RigCalibrationResult r = calib::CalibrateRig(box, clicks, display, o);
+  const calib::RigCalibrationResult r = calib::CalibrateRig(placements, display, o);
   if (!r.ok) {
     const std::string detail = r.reason.substr(r.reason.find(": ") == std::string::npos ? 0 : r.reason.find(": ") + 2);
-    throw InputError(a.clicks, "cameras." + r.failed_camera, detail);
+    // the clicks file of the failed camera's first placement
+    std::string file = a.clicks[0];
+    for (size_t k = placements.size(); k-- > 0;)
+      if (placements[k].clicks.cameras.count(r.failed_camera)) file = a.clicks[k];
+    throw InputError(file, "cameras." + r.failed_camera, detail);
   }
   WriteCalibrationFile(a.out, r.calibration);
 
@@ -64,10 +82,21 @@ int RunCalibrate(const CalibrateArgs& a) {
       params[c.tsai.param_names[k]] = {{"value", c.tsai.params[k]}, {"sd", Finite(c.tsai.stddev[k])}};
     nlohmann::json suspects = nlohmann::json::array();
     for (const auto& s : c.suspects) {
-      suspects.push_back({{"group", s.group}, {"index", s.index}, {"label", s.label}, {"error_px", s.error_px}});
-      std::fprintf(stderr, "mirrortrack: warning: %s: %s[%d] (%s) is %.1f px off the fit: check that click\n",
-                   s.camera.c_str(), s.group.c_str(), s.index, s.label.c_str(), s.error_px);
+      suspects.push_back({{"group", s.group},
+                          {"index", s.index},
+                          {"label", s.label},
+                          {"error_px", s.error_px},
+                          {"clicks", a.clicks[s.placement]}});
+      std::fprintf(stderr, "mirrortrack: warning: %s: %s: %s[%d] (%s) is %.1f px off the fit: check that click\n",
+                   a.clicks[s.placement].c_str(), s.camera.c_str(), s.group.c_str(), s.index, s.label.c_str(),
+                   s.error_px);
     }
+    if (c.focal_from_rig)
+      std::fprintf(stderr,
+                   "mirrortrack: warning: %s: its clicks leave the focal length open (one face of the box, no display "
+                   "corner); it was taken from the other cameras. Click the box at a second place (another --box and "
+                   "--clicks) to calibrate it fully\n",
+                   c.name.c_str());
     nlohmann::json refined = nlohmann::json::object();
     if (c.refined) {
       static const char* kNames[8] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2"};
@@ -111,11 +140,18 @@ void AddCalibrateCommand(CLI::App& app, int& exit_code) {
   auto a = std::make_shared<CalibrateArgs>();
   CLI::App* cmd = app.add_subcommand(
       "calibrate",
-      "Tsai calibration of every camera in a clicks file: box points, their mirror images in the glass and the display "
-      "corners; writes the calibration (OpenCV model + Tsai section) and prints residuals, parameter standard "
-      "deviations, suspect clicks and the stereo pairs");
-  cmd->add_option("--box", a->box, "Calibration box file (JSON, shared/spec)")->required();
-  cmd->add_option("--clicks", a->clicks, "Clicks file (JSON, shared/spec)")->required();
+      "Tsai calibration of every camera in one or more clicks files (one per placement of the box): box points, their "
+      "mirror images in the glass and the display corners, then the rig refined as one; writes the calibration "
+      "(OpenCV model + Tsai section) and prints residuals, parameter standard deviations, suspect clicks and the "
+      "stereo pairs");
+  cmd->add_option("--box", a->boxes,
+                  "Calibration box file (JSON, shared/spec); repeat with --clicks for each placement of the box "
+                  "(a second placement, e.g. turned and moved to another marked place, fixes cameras that saw one face)")
+      ->required()
+      ->take_all();
+  cmd->add_option("--clicks", a->clicks, "Clicks file (JSON, shared/spec) of the placement given by the --box in the same position")
+      ->required()
+      ->take_all();
   cmd->add_option("--out", a->out, "Calibration file to write (OpenCV FileStorage YAML)")->required();
   cmd->add_option("--method", a->method, "auto (by the points' geometry), non-coplanar (>= 11 points) or coplanar (>= 5)")
       ->check(CLI::IsMember({"auto", "non-coplanar", "coplanar"}))

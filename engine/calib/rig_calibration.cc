@@ -20,19 +20,28 @@ namespace {
 
 const char* kCornerLabels[4] = {"BL", "BR", "TR", "TL"};
 
-struct Gathered {
-  std::vector<TsaiPoint> points;
-  std::vector<std::pair<std::string, int>> source;  // group and index of each point
+struct Source {
+  int placement = 0;
+  std::string group;
+  int index = 0;
 };
 
-Gathered Gather(const CalibrationBox& box, const CameraClicks& cc, const DisplayGeometry& d,
-                const RigCalibrationOptions& o, const std::string& cam, CameraReport* rep) {
-  Gathered g;
-  auto label_of = [&](size_t i) { return i < box.labels.size() ? box.labels[i] : std::to_string(i); };
+struct Gathered {
+  std::vector<TsaiPoint> points;
+  std::vector<Source> source;  // placement, group and index of each point
+};
+
+// Appends one placement's clicks of one camera to *g.
+void Gather(const CalibrationBox& box, const CameraClicks& cc, const DisplayGeometry& d, const RigCalibrationOptions& o,
+            const std::string& cam, int placement, Gathered* gp, CameraReport* rep) {
+  Gathered& g = *gp;
+  // labels name the placement from the second one on: "S3@2"
+  const std::string at = placement > 0 ? "@" + std::to_string(placement + 1) : "";
+  auto label_of = [&](size_t i) { return (i < box.labels.size() ? box.labels[i] : std::to_string(i)) + at; };
   for (size_t i = 0; i < cc.points.size() && i < box.points_in_display.size(); ++i) {
     if (!cc.points[i]) continue;
     g.points.push_back({box.points_in_display[i], *cc.points[i], o.click_sigma_px, cam + " point " + label_of(i)});
-    g.source.emplace_back("points", static_cast<int>(i));
+    g.source.push_back({placement, "points", static_cast<int>(i)});
     ++rep->points;
   }
   if (o.use_reflections)
@@ -41,7 +50,7 @@ Gathered Gather(const CalibrationBox& box, const CameraClicks& cc, const Display
       const cv::Point3d& p = box.points_in_display[i];
       g.points.push_back({cv::Point3d(p.x, p.y, -p.z), *cc.reflections[i], o.click_sigma_px,
                           cam + " reflection " + label_of(i)});
-      g.source.emplace_back("reflections", static_cast<int>(i));
+      g.source.push_back({placement, "reflections", static_cast<int>(i)});
       ++rep->reflections;
     }
   if (o.use_display_corners) {
@@ -49,15 +58,14 @@ Gathered Gather(const CalibrationBox& box, const CameraClicks& cc, const Display
     for (size_t i = 0; i < cc.display_corners.size() && i < 4; ++i) {
       if (!cc.display_corners[i]) continue;
       g.points.push_back({corners[i], *cc.display_corners[i], o.click_sigma_px,
-                          cam + " display corner " + kCornerLabels[i]});
-      g.source.emplace_back("display_corners", static_cast<int>(i));
+                          cam + " display corner " + kCornerLabels[i] + at});
+      g.source.push_back({placement, "display_corners", static_cast<int>(i)});
       ++rep->display_corners;
     }
   }
-  return g;
 }
 
-StereoPairReport Pair(const CameraModel& a, const CameraModel& b, const CameraClicks& ca, const CameraClicks& cb) {
+StereoPairReport Pair(const CameraModel& a, const CameraModel& b, const std::vector<BoxPlacement>& placements) {
   StereoPairReport p;
   p.first = a.name;
   p.second = b.name;
@@ -72,24 +80,25 @@ StereoPairReport Pair(const CameraModel& a, const CameraModel& b, const CameraCl
   const cv::Matx33d tx(0, -t[2], t[1], t[2], 0, -t[0], -t[1], t[0], 0);
   const cv::Matx33d E = tx * p.second_from_first_R;
   double sum2 = 0;
-  for (size_t i = 0; i < ca.points.size() && i < cb.points.size(); ++i) {
-    if (!ca.points[i] || !cb.points[i]) continue;
-    std::vector<cv::Point2d> na, nb;
-    cv::undistortPoints(std::vector<cv::Point2d>{*ca.points[i]}, na, a.camera_matrix, a.distortion);
-    cv::undistortPoints(std::vector<cv::Point2d>{*cb.points[i]}, nb, b.camera_matrix, b.distortion);
-    const cv::Vec3d l = E * cv::Vec3d(na[0].x, na[0].y, 1);
-    const double d_norm = std::abs(l.dot(cv::Vec3d(nb[0].x, nb[0].y, 1))) / std::hypot(l[0], l[1]);
-    const double d_px = d_norm * 0.5 * (b.camera_matrix(0, 0) + b.camera_matrix(1, 1));
-    sum2 += d_px * d_px;
-    ++p.common_points;
+  for (const BoxPlacement& pl : placements) {
+    const auto ia = pl.clicks.cameras.find(a.name), ib = pl.clicks.cameras.find(b.name);
+    if (ia == pl.clicks.cameras.end() || ib == pl.clicks.cameras.end()) continue;
+    const CameraClicks &ca = ia->second, &cb = ib->second;
+    for (size_t i = 0; i < ca.points.size() && i < cb.points.size(); ++i) {
+      if (!ca.points[i] || !cb.points[i]) continue;
+      std::vector<cv::Point2d> na, nb;
+      cv::undistortPoints(std::vector<cv::Point2d>{*ca.points[i]}, na, a.camera_matrix, a.distortion);
+      cv::undistortPoints(std::vector<cv::Point2d>{*cb.points[i]}, nb, b.camera_matrix, b.distortion);
+      const cv::Vec3d l = E * cv::Vec3d(na[0].x, na[0].y, 1);
+      const double d_norm = std::abs(l.dot(cv::Vec3d(nb[0].x, nb[0].y, 1))) / std::hypot(l[0], l[1]);
+      const double d_px = d_norm * 0.5 * (b.camera_matrix(0, 0) + b.camera_matrix(1, 1));
+      sum2 += d_px * d_px;
+      ++p.common_points;
+    }
   }
   p.epipolar_rms_px = p.common_points ? std::sqrt(sum2 / p.common_points) : 0;
   return p;
 }
-
-}  // namespace
-
-namespace {
 
 double RelativeFocalSd(const TsaiResult& r) {
   for (size_t i = 0; i < r.param_names.size(); ++i)
@@ -104,6 +113,11 @@ double FocalOverWidth(const TsaiCamera& c, cv::Size image_size) { return c.f / c
 }  // namespace
 
 RigCalibrationResult CalibrateRig(const CalibrationBox& box, const Clicks& clicks, const DisplayGeometry& display,
+                                  const RigCalibrationOptions& o) {
+  return CalibrateRig(std::vector<BoxPlacement>{{box, clicks}}, display, o);
+}
+
+RigCalibrationResult CalibrateRig(const std::vector<BoxPlacement>& placements, const DisplayGeometry& display,
                                   const RigCalibrationOptions& o) {
   o.Check();
   RigCalibrationResult res;
@@ -126,10 +140,32 @@ RigCalibrationResult CalibrateRig(const CalibrationBox& box, const Clicks& click
     }
     return TsaiResult{};
   };
-  for (const auto& [name, cc] : clicks.cameras) {
+  // every camera of any placement, in the order they first appear
+  std::vector<std::pair<const std::string*, const CameraClicks*>> order;
+  for (const BoxPlacement& pl : placements)
+    for (const auto& [name, cc] : pl.clicks.cameras) {
+      bool seen = false;
+      for (const auto& [n, first] : order) {
+        if (*n != name) continue;
+        seen = true;
+        if (first->image_size != cc.image_size) {
+          res.reason = name + ": image size differs between placements";
+          res.failed_camera = name;
+          return res;
+        }
+      }
+      if (!seen) order.emplace_back(&name, &cc);
+    }
+  for (const auto& [name_ptr, first] : order) {
+    const std::string& name = *name_ptr;
+    const CameraClicks& cc = *first;
     Pending c{&name, &cc, {}, TsaiCamera::FromSensor(cc.sensor, cc.image_size), o.tsai, {}};
     c.report.name = name;
-    c.gathered = Gather(box, cc, display, o, name, &c.report);
+    for (size_t k = 0; k < placements.size(); ++k) {
+      const auto it = placements[k].clicks.cameras.find(name);
+      if (it != placements[k].clicks.cameras.end())
+        Gather(placements[k].box, it->second, display, o, name, static_cast<int>(k), &c.gathered, &c.report);
+    }
     if (!cc.sensor) {
       const double f0 = (cc.image_size.width / 2.0) / std::tan(30 * CV_PI / 180);
       if (o.focal_prior_fraction > 0) {
@@ -195,9 +231,10 @@ RigCalibrationResult CalibrateRig(const CalibrationBox& box, const Clicks& click
     const Gathered& g = c.gathered;
     CameraReport& rep = c.report;
     for (int s : rep.tsai.suspects) {
-      const auto& [group, index] = g.source[s];
+      const Source& src = g.source[s];
       const std::string& label = g.points[s].label;
-      rep.suspects.push_back({name, group, index, label.substr(label.rfind(' ') + 1), cv::norm(rep.tsai.residuals_px[s])});
+      rep.suspects.push_back({name, src.group, src.index, label.substr(label.rfind(' ') + 1),
+                              cv::norm(rep.tsai.residuals_px[s]), src.placement});
     }
     const OpenCvExport& ex = exported[i];
     rep.opencv_model_difference_px = ex.max_model_difference_px;
@@ -227,8 +264,7 @@ RigCalibrationResult CalibrateRig(const CalibrationBox& box, const Clicks& click
   const auto& models = res.calibration.cameras;
   for (size_t i = 0; i < models.size(); ++i)
     for (size_t j = i + 1; j < models.size(); ++j)
-      res.pairs.push_back(Pair(models[i].model, models[j].model, clicks.cameras.at(models[i].model.name),
-                               clicks.cameras.at(models[j].model.name)));
+      res.pairs.push_back(Pair(models[i].model, models[j].model, placements));
   res.ok = true;
   return res;
 }

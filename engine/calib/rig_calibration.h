@@ -1,5 +1,5 @@
 #pragma once
-// Calibration of every camera of a rig from one placement of the box on the
+// Calibration of every camera of a rig from one or more placements of the box on the
 // display: each camera by Tsai's method from all the click groups it has —
 // the box points, their mirror images in the glass (the known points
 // (x, y, -z)) and the display corners — which together condition a low-angle
@@ -52,6 +52,7 @@ struct SuspectClick {
   int index = 0;       // into that list of the clicks file
   std::string label;   // e.g. "S3" or "BR"
   double error_px = 0;
+  int placement = 0;   // which placement of the box (0 = the first clicks file)
 };
 
 struct CameraReport {
@@ -86,6 +87,19 @@ struct RigCalibrationResult {
 };
 
 RigCalibrationResult CalibrateRig(const CalibrationBox& box, const Clicks& clicks, const DisplayGeometry& display,
+                                  const RigCalibrationOptions& options);
+
+// The box at more than one marked place, clicked in each: every camera is
+// calibrated from all its clicks of all placements. A camera that sees one
+// face of the box at one place usually sees two at another, and points
+// spread over the display fix focal length and distortion far better (on
+// simulated rigs a second placement halves the triangulation error). A
+// camera may be missing from a placement; its image size must not change.
+struct BoxPlacement {
+  CalibrationBox box;  // points at this placement, display frame
+  Clicks clicks;
+};
+RigCalibrationResult CalibrateRig(const std::vector<BoxPlacement>& placements, const DisplayGeometry& display,
                                   const RigCalibrationOptions& options);
 
 }  // namespace mt::calib

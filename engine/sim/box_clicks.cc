@@ -26,6 +26,11 @@ SimBox MakeSimBox48(const DisplayGeometry& display) {
   return MakeSimBox(display, {160, 100, 60}, {display.width_mm / 2, display.height_mm / 2}, 4, 3, "box48", 22.5);
 }
 
+SimBox MakeSimBox48Second(const DisplayGeometry& display) {
+  return MakeSimBox(display, {160, 100, 60}, {display.width_mm / 2 + 0.15 * display.width_mm, display.height_mm / 2 - 0.1 * display.height_mm},
+                    4, 3, "box48", 22.5 + 45);
+}
+
 namespace {
 bool Blocked(const cv::Vec3d& from, const cv::Vec3d& to, const SimBox& box) {
   const cv::Vec3d a = box.ToBoxFrame(from), b = box.ToBoxFrame(to);

@@ -34,6 +34,9 @@ struct SimBox {
 SimBox MakeSimBox(const DisplayGeometry& display, cv::Vec3d size_mm, cv::Point2d centre_xy, int cols, int rows,
                   const std::string& name = "box", double yaw_deg = 0);
 SimBox MakeSimBox48(const DisplayGeometry& display);
+// The same box at a second marked place: turned 45 deg further and moved off
+// centre, so that a camera that saw one face at the first place sees two.
+SimBox MakeSimBox48Second(const DisplayGeometry& display);
 
 struct ClickOptions {
   double noise_px = 0.25;       // standard deviation of each click, per axis

@@ -83,6 +83,13 @@ SimSessionSummary WriteMirrorSession(const std::string& dir, const MirrorSession
   clicks.seed = o.seed;
   WriteBoxFile((fs::path(dir) / "box48.json").string(), box.box);
   WriteClicksFile((fs::path(dir) / "clicks.json").string(), SimulateClicks(rig, box, clicks));
+  // ... and at a second marked place, turned and moved, for a calibration
+  // from two placements (`calibrate --box box48.json --clicks clicks.json
+  // --box box48_b.json --clicks clicks_b.json`)
+  const SimBox second = MakeSimBox48Second(rig.display);
+  clicks.seed = o.seed + 7919;
+  WriteBoxFile((fs::path(dir) / "box48_b.json").string(), second.box);
+  WriteClicksFile((fs::path(dir) / "clicks_b.json").string(), SimulateClicks(rig, second, clicks));
 
   std::vector<std::vector<GroundTruthTipRow>> gt(o.frames);
   std::vector<std::vector<GroundTruthViewRow>> views(o.frames);

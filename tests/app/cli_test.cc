@@ -154,6 +154,44 @@ TEST(CliCalibrate, AWrongClickIsNamed) {
   EXPECT_NE(r.err.find("cam1: points[" + std::to_string(idx) + "]"), std::string::npos) << r.err;
 }
 
+// The box at a second marked place: a second --box/--clicks pair; every
+// camera uses both, a wrong click there is named with its file, and the
+// pairs must match up.
+TEST(CliCalibrate, TwoPlacementsOfTheBox) {
+  const auto dir = mt::testing::TempDir();
+  const CalFiles f = WriteSimulatedClicks(dir);
+  const mt::sim::Rig rig = mt::sim::MakeRig(mt::sim::RigOptions{});
+  const mt::sim::SimBox second = mt::sim::MakeSimBox48Second(rig.display);
+  const std::string box_b = (dir / "box48_b.json").string(), clicks_b = (dir / "clicks_b.json").string();
+  mt::sim::ClickOptions co;
+  co.seed = 5;
+  mt::Clicks cb = mt::sim::SimulateClicks(rig, second, co);
+  auto& pts = cb.cameras.at("cam0").points;
+  int idx = -1;
+  for (size_t i = 0; i < pts.size() && idx < 0; ++i)
+    if (pts[i]) idx = static_cast<int>(i);
+  ASSERT_GE(idx, 0);
+  *pts[idx] += cv::Point2d(-9, 5);
+  mt::WriteBoxFile(box_b, second.box);
+  mt::WriteClicksFile(clicks_b, cb);
+  const std::string both = " --box " + f.box + " --clicks " + f.clicks + " --box " + box_b + " --clicks " + clicks_b;
+  CmdResult r = Exec("calibrate" + both + " --out " + f.out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(LastLine(r.out));
+  int points_one = 0;
+  for (const auto& p : f.clicks_data.cameras.at("cam1").points) points_one += p.has_value();
+  bool named = false;
+  for (const auto& c : j["cameras"]) {
+    if (c["name"] == "cam1") EXPECT_GT(c["points"].get<int>(), points_one);  // both placements' points
+    for (const auto& s : c["suspects"]) named = named || (c["name"] == "cam0" && s["clicks"] == clicks_b && s["index"] == idx);
+  }
+  EXPECT_TRUE(named) << j.dump();
+  EXPECT_NE(r.err.find(clicks_b + ": cam0: points[" + std::to_string(idx) + "]"), std::string::npos) << r.err;
+  r = Exec("calibrate" + both + " --box " + box_b + " --out " + f.out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("one --box per --clicks"), std::string::npos) << r.err;
+}
+
 TEST(CliCalibrate, BadInputExitsTwoNamingFileAndField) {
   const auto dir = mt::testing::TempDir();
   CalFiles f = WriteSimulatedClicks(dir);

@@ -89,6 +89,36 @@ inline std::vector<CameraModel> OpenCvBaseline(const CalibrationBox& box, const 
   return out;
 }
 
+// Several placements of the box as one: their points in one box, each
+// camera's clicks appended in the same order (for OpenCV, which takes known
+// points of one view).
+inline std::pair<CalibrationBox, Clicks> MergePlacements(const std::vector<calib::BoxPlacement>& placements) {
+  CalibrationBox box = placements.at(0).box;
+  Clicks clicks = placements[0].clicks;
+  for (auto& [name, cc] : clicks.cameras) {
+    cc.points.resize(box.points_in_display.size());
+    cc.reflections.resize(box.points_in_display.size());
+  }
+  for (size_t k = 1; k < placements.size(); ++k) {
+    const size_t n0 = box.points_in_display.size(), n = placements[k].box.points_in_display.size();
+    for (const auto& p : placements[k].box.points_in_display) box.points_in_display.push_back(p);
+    for (auto& [name, cc] : clicks.cameras) {
+      cc.points.resize(n0 + n);
+      cc.reflections.resize(n0 + n);
+      const auto it = placements[k].clicks.cameras.find(name);
+      if (it == placements[k].clicks.cameras.end()) continue;
+      for (size_t i = 0; i < n; ++i) {
+        if (i < it->second.points.size()) cc.points[n0 + i] = it->second.points[i];
+        if (i < it->second.reflections.size()) cc.reflections[n0 + i] = it->second.reflections[i];
+      }
+      for (size_t i = 0; i < cc.display_corners.size() && i < it->second.display_corners.size(); ++i)
+        if (!cc.display_corners[i]) cc.display_corners[i] = it->second.display_corners[i];
+    }
+  }
+  box.labels.clear();
+  return {box, clicks};
+}
+
 // The best OpenCV does on these clicks over three usual choices of its
 // flags (picked per rig with the truth, which no user could): default,
 // k3 fixed, and k3 fixed with no tangential terms and a fixed aspect ratio.
