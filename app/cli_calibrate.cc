@@ -130,7 +130,16 @@ int RunCalibrate(const CalibrateArgs& a) {
                      {"rotation_deg", p.rotation_deg},
                      {"common_points", p.common_points},
                      {"epipolar_rms_px", p.epipolar_rms_px}});
-  PrintSummary({{"command", "calibrate"}, {"out", a.out}, {"cameras", cams}, {"pairs", pairs}});
+  nlohmann::json stood = nlohmann::json::array();
+  for (const auto& p : r.placements)
+    stood.push_back({{"clicks", a.clicks[p.placement]},
+                     {"dx_mm", p.dx_mm},
+                     {"dy_mm", p.dy_mm},
+                     {"yaw_deg", p.yaw_deg},
+                     {"sd_dx_mm", p.sd_dx_mm},
+                     {"sd_dy_mm", p.sd_dy_mm},
+                     {"sd_yaw_deg", p.sd_yaw_deg}});
+  PrintSummary({{"command", "calibrate"}, {"out", a.out}, {"cameras", cams}, {"pairs", pairs}, {"placements", stood}});
   return 0;
 }
 

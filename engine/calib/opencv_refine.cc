@@ -1,5 +1,6 @@
 #include "engine/calib/opencv_refine.h"
 
+#include <array>
 #include <cmath>
 
 #include <ceres/ceres.h>
@@ -15,6 +16,11 @@ struct ClickResidual {
   template <class T>
   bool operator()(const T* k, const T* d, const T* r, const T* t, T* res) const {
     const T pw[3] = {T(w[0]), T(w[1]), T(w[2])};
+    return Project(k, d, r, t, pw, res);
+  }
+  // The residual of this click for the display point pw.
+  template <class T>
+  bool Project(const T* k, const T* d, const T* r, const T* t, const T* pw, T* res) const {
     T pc[3];
     ceres::AngleAxisRotatePoint(r, pw, pc);
     for (int i = 0; i < 3; ++i) pc[i] += t[i];
@@ -25,6 +31,30 @@ struct ClickResidual {
     const T yd = y * radial + d[2] * (r2 + T(2.0) * y * y) + T(2.0) * d[3] * x * y;
     res[0] = (k[0] * xd + k[2] - T(u)) * inv_sigma;
     res[1] = (k[1] * yd + k[3] - T(v)) * inv_sigma;
+    return true;
+  }
+};
+
+// A click of a point of a placement whose pose is estimated.
+struct MovedClickResidual {
+  ClickResidual click;
+  double pivot[2];
+  template <class T>
+  bool operator()(const T* k, const T* d, const T* r, const T* t, const T* pose, T* res) const {
+    const T c = cos(pose[2]), s = sin(pose[2]);
+    const T x = T(click.w[0] - pivot[0]), y = T(click.w[1] - pivot[1]);
+    const T w[3] = {T(pivot[0]) + c * x - s * y + pose[0], T(pivot[1]) + s * x + c * y + pose[1], T(click.w[2])};
+    return click.Project(k, d, r, t, w, res);
+  }
+};
+
+// Placed near its mark: a weak prior on a placement's pose.
+struct PosePrior {
+  template <class T>
+  bool operator()(const T* pose, T* res) const {
+    res[0] = pose[0] / 30.0;                   // mm
+    res[1] = pose[1] / 30.0;
+    res[2] = pose[2] / (10.0 * CV_PI / 180);   // rad
     return true;
   }
 };
@@ -63,7 +93,8 @@ struct Blocks {
 
 }  // namespace
 
-std::vector<OpenCvRefineResult> RefineOpenCvModels(const std::vector<RefineCamera>& cams) {
+std::vector<OpenCvRefineResult> RefineOpenCvModels(const std::vector<RefineCamera>& cams,
+                                                   std::vector<PlacementPose>* poses) {
   std::vector<OpenCvRefineResult> out(cams.size());
   if (cams.empty()) return out;
   std::vector<Blocks> b(cams.size());
@@ -71,6 +102,10 @@ std::vector<OpenCvRefineResult> RefineOpenCvModels(const std::vector<RefineCamer
   const OpenCvRefineOptions& shared = cams[0].options;
   const bool joint = cams.size() > 1 && shared.shared_focal_fraction > 0 && shared.shared_k1_sigma > 0;
   double mean[2] = {0, 0};
+  std::vector<std::array<double, 3>> pose_blocks(poses ? poses->size() : 0);
+  for (size_t k = 0; k < pose_blocks.size(); ++k)
+    pose_blocks[k] = {(*poses)[k].dx_mm, (*poses)[k].dy_mm, (*poses)[k].yaw_rad};
+  std::vector<char> pose_used(pose_blocks.size(), 0);
   for (size_t c = 0; c < cams.size(); ++c) {
     const CameraModel& s = cams[c].start;
     const OpenCvRefineOptions& o = cams[c].options;
@@ -85,17 +120,33 @@ std::vector<OpenCvRefineResult> RefineOpenCvModels(const std::vector<RefineCamer
       x.r[i] = rv[i];
       x.t[i] = s.cam_from_display_t[i];
     }
-    for (const auto& p : cams[c].points) {
-      auto* cost = new ceres::AutoDiffCostFunction<ClickResidual, 2, 4, 4, 3, 3>(
-          new ClickResidual{{p.world.x, p.world.y, p.world.z}, p.pixel.x, p.pixel.y, 1.0 / p.sigma_px});
-      problem.AddResidualBlock(cost, o.robust_scale > 0 ? new ceres::HuberLoss(o.robust_scale) : nullptr, x.k, x.d,
-                               x.r, x.t);
+    for (size_t i = 0; i < cams[c].points.size(); ++i) {
+      const TsaiPoint& p = cams[c].points[i];
+      const ClickResidual click{{p.world.x, p.world.y, p.world.z}, p.pixel.x, p.pixel.y, 1.0 / p.sigma_px};
+      ceres::LossFunction* loss = o.robust_scale > 0 ? new ceres::HuberLoss(o.robust_scale) : nullptr;
+      const int m = i < cams[c].moves_with.size() ? cams[c].moves_with[i] : -1;
+      if (m >= 0 && m < static_cast<int>(pose_blocks.size())) {
+        const cv::Point2d& pv = (*poses)[m].pivot;
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<MovedClickResidual, 2, 4, 4, 3, 3, 3>(
+                                     new MovedClickResidual{click, {pv.x, pv.y}}),
+                                 loss, x.k, x.d, x.r, x.t, pose_blocks[m].data());
+        pose_used[m] = 1;
+      } else {
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ClickResidual, 2, 4, 4, 3, 3>(new ClickResidual(click)),
+                                 loss, x.k, x.d, x.r, x.t);
+      }
     }
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorResidual, 7, 4, 4>(new PriorResidual{o}), nullptr,
                              x.k, x.d);
+    if (o.hold_camera)
+      for (double* block : {x.k, x.d, x.r, x.t}) problem.SetParameterBlockConstant(block);
     mean[0] += 0.5 * (k[0] + k[1]) / s.image_size.width / cams.size();
     mean[1] += d[0] / cams.size();
   }
+  for (size_t k = 0; k < pose_blocks.size(); ++k)
+    if (pose_used[k])
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PosePrior, 3, 3>(new PosePrior), nullptr,
+                               pose_blocks[k].data());
   if (joint)
     for (size_t c = 0; c < cams.size(); ++c)
       problem.AddResidualBlock(
@@ -119,6 +170,22 @@ std::vector<OpenCvRefineResult> RefineOpenCvModels(const std::vector<RefineCamer
   std::vector<const double*> blocks;
   for (auto& x : b) blocks.insert(blocks.end(), {x.k, x.d, x.r, x.t});
   const bool have_cov = cov.Compute(blocks, &problem);
+  for (size_t k = 0; k < pose_blocks.size(); ++k) {
+    PlacementPose& pp = (*poses)[k];
+    pp.dx_mm = pose_blocks[k][0];
+    pp.dy_mm = pose_blocks[k][1];
+    pp.yaw_rad = pose_blocks[k][2];
+    if (!pose_used[k]) continue;
+    ceres::Covariance pc(co);
+    const std::vector<std::pair<const double*, const double*>> pair = {{pose_blocks[k].data(), pose_blocks[k].data()}};
+    if (pc.Compute(pair, &problem)) {
+      double m3[9];
+      pc.GetCovarianceBlock(pose_blocks[k].data(), pose_blocks[k].data(), m3);
+      pp.sd_dx_mm = std::sqrt(std::max(0.0, m3[0]));
+      pp.sd_dy_mm = std::sqrt(std::max(0.0, m3[4]));
+      pp.sd_yaw_rad = std::sqrt(std::max(0.0, m3[8]));
+    }
+  }
 
   for (size_t c = 0; c < cams.size(); ++c) {
     OpenCvRefineResult& res = out[c];

@@ -28,6 +28,7 @@ struct OpenCvRefineOptions {
   cv::Point2d nominal_center;
   double center_prior_sigma_px = 0;
   int max_iterations = 200;
+  bool hold_camera = false;         // keep this camera as it is (to solve only the placements)
   // Joint refinement of a rig: the cameras are usually one webcam model, so
   // f over the image width and k1 are drawn about rig-wide means that are
   // estimated too (sd this fraction of f, this much k1). What one camera's
@@ -50,11 +51,26 @@ struct RefineCamera {
   CameraModel start;              // k3 is held at 0
   std::vector<TsaiPoint> points;  // world points in the display frame, as for Tsai
   OpenCvRefineOptions options;    // per camera: its own priors
+  // Per point: the index of the placement whose pose moves it, or -1 for a
+  // point that stays where it is given (empty: all stay).
+  std::vector<int> moves_with;
+};
+
+// Where a placement of the box really stood, relative to where its box file
+// says: turned by yaw about `pivot` (display frame, mm) and moved by (dx,
+// dy); the box stands on the glass, so z and the mirror images follow.
+struct PlacementPose {
+  cv::Point2d pivot;
+  double dx_mm = 0, dy_mm = 0, yaw_rad = 0;
+  double sd_dx_mm = 0, sd_dy_mm = 0, sd_yaw_rad = 0;  // after the refinement
 };
 
 // Refines every camera; with shared priors in options[0] they are refined
-// together (when there are two or more), otherwise each alone.
-std::vector<OpenCvRefineResult> RefineOpenCvModels(const std::vector<RefineCamera>& cameras);
+// together (when there are two or more), otherwise each alone. With poses,
+// the placements are estimated too, shared by all cameras (each with a
+// weak prior: placed within a few centimetres and degrees of its mark).
+std::vector<OpenCvRefineResult> RefineOpenCvModels(const std::vector<RefineCamera>& cameras,
+                                                   std::vector<PlacementPose>* poses = nullptr);
 OpenCvRefineResult RefineOpenCvModel(const CameraModel& start, const std::vector<TsaiPoint>& points,
                                      const OpenCvRefineOptions& options);
 

@@ -112,14 +112,29 @@ double FocalOverWidth(const TsaiCamera& c, cv::Size image_size) { return c.f / c
 
 }  // namespace
 
-RigCalibrationResult CalibrateRig(const CalibrationBox& box, const Clicks& clicks, const DisplayGeometry& display,
-                                  const RigCalibrationOptions& o) {
-  return CalibrateRig(std::vector<BoxPlacement>{{box, clicks}}, display, o);
+namespace {
+
+// Every click of later placements moves with its placement's pose (display
+// corners stay); the first placement defines the frame.
+std::vector<int> MovesWith(const Gathered& g) {
+  std::vector<int> m;
+  for (const Source& s : g.source) m.push_back(s.placement > 0 && s.group != "display_corners" ? s.placement - 1 : -1);
+  return m;
 }
 
-RigCalibrationResult CalibrateRig(const std::vector<BoxPlacement>& placements, const DisplayGeometry& display,
-                                  const RigCalibrationOptions& o) {
-  o.Check();
+std::vector<PlacementPose> PosesAtMarks(const std::vector<BoxPlacement>& placements) {
+  std::vector<PlacementPose> poses;
+  for (size_t k = 1; k < placements.size(); ++k) {
+    PlacementPose p;
+    for (const auto& q : placements[k].box.points_in_display) p.pivot += cv::Point2d(q.x, q.y);
+    if (!placements[k].box.points_in_display.empty()) p.pivot /= static_cast<double>(placements[k].box.points_in_display.size());
+    poses.push_back(p);
+  }
+  return poses;
+}
+
+RigCalibrationResult CalibrateRigAt(const std::vector<BoxPlacement>& placements, const DisplayGeometry& display,
+                                    const RigCalibrationOptions& o, std::vector<PlacementPose>* poses) {
   RigCalibrationResult res;
   res.calibration.display = display;
   struct Pending {
@@ -213,7 +228,7 @@ RigCalibrationResult CalibrateRig(const std::vector<BoxPlacement>& placements, c
   std::vector<RefineCamera> to_refine;
   for (auto& c : cams) {
     exported.push_back(ToOpenCvModel(c.report.tsai.camera, c.clicks->image_size, *c.name));
-    RefineCamera rc{exported.back().model, c.gathered.points, o.refine};
+    RefineCamera rc{exported.back().model, c.gathered.points, o.refine, poses ? MovesWith(c.gathered) : std::vector<int>{}};
     rc.start.distortion[4] = 0;  // k3 is not refined
     if (!c.clicks->sensor) {
       rc.options.focal_prior_px = c.options.focal_prior_px;
@@ -224,7 +239,7 @@ RigCalibrationResult CalibrateRig(const std::vector<BoxPlacement>& placements, c
     to_refine.push_back(std::move(rc));
   }
   std::vector<OpenCvRefineResult> refined;
-  if (o.refine_jointly) refined = RefineOpenCvModels(to_refine);
+  if (o.refine_jointly) refined = RefineOpenCvModels(to_refine, poses);
   for (size_t i = 0; i < cams.size(); ++i) {
     Pending& c = cams[i];
     const std::string& name = *c.name;
@@ -267,6 +282,74 @@ RigCalibrationResult CalibrateRig(const std::vector<BoxPlacement>& placements, c
       res.pairs.push_back(Pair(models[i].model, models[j].model, placements));
   res.ok = true;
   return res;
+}
+
+BoxPlacement Moved(const BoxPlacement& pl, const PlacementPose& p) {
+  BoxPlacement out = pl;
+  const double c = std::cos(p.yaw_rad), s = std::sin(p.yaw_rad);
+  for (auto& q : out.box.points_in_display) {
+    const double x = q.x - p.pivot.x, y = q.y - p.pivot.y;
+    q.x = p.pivot.x + c * x - s * y + p.dx_mm;
+    q.y = p.pivot.y + s * x + c * y + p.dy_mm;
+  }
+  return out;
+}
+
+}  // namespace
+
+RigCalibrationResult CalibrateRig(const std::vector<BoxPlacement>& placements, const DisplayGeometry& display,
+                                  const RigCalibrationOptions& o) {
+  o.Check();
+  if (placements.size() < 2 || !o.estimate_placements) return CalibrateRigAt(placements, display, o, nullptr);
+  // the cameras from the first placement alone, then where the others stood
+  const RigCalibrationResult first = CalibrateRigAt({placements[0]}, display, o, nullptr);
+  if (!first.ok) return CalibrateRigAt(placements, display, o, nullptr);
+  std::vector<PlacementPose> poses = PosesAtMarks(placements);
+  std::vector<RefineCamera> held;
+  for (const auto& cal : first.calibration.cameras) {
+    RefineCamera rc{cal.model, {}, o.refine, {}};
+    rc.options.hold_camera = true;
+    rc.options.shared_focal_fraction = 0;  // nothing to share: the cameras stay
+    CameraReport scratch;
+    Gathered g;
+    for (size_t k = 1; k < placements.size(); ++k) {
+      const auto it = placements[k].clicks.cameras.find(cal.model.name);
+      if (it != placements[k].clicks.cameras.end())
+        Gather(placements[k].box, it->second, display, o, cal.model.name, static_cast<int>(k), &g, &scratch);
+    }
+    rc.points = g.points;
+    rc.moves_with = MovesWith(g);
+    held.push_back(std::move(rc));
+  }
+  RefineOpenCvModels(held, &poses);
+  // every placement where it stood, then all cameras and placements together
+  std::vector<BoxPlacement> moved = {placements[0]};
+  for (size_t k = 1; k < placements.size(); ++k) moved.push_back(Moved(placements[k], poses[k - 1]));
+  std::vector<PlacementPose> more = PosesAtMarks(moved);
+  RigCalibrationResult res = CalibrateRigAt(moved, display, o, &more);
+  for (size_t k = 0; k < poses.size(); ++k) {
+    // compose: first poses[k], then more[k] about the moved pivot
+    const PlacementPose& a = poses[k];
+    const PlacementPose& b = more[k];
+    PlacementReport r;
+    r.placement = static_cast<int>(k) + 1;
+    const double c = std::cos(b.yaw_rad), s = std::sin(b.yaw_rad);
+    const cv::Point2d moved_pivot = a.pivot + cv::Point2d(a.dx_mm, a.dy_mm);
+    const cv::Point2d d = moved_pivot - b.pivot;  // the pivots differ only by rounding
+    r.dx_mm = a.dx_mm + b.dx_mm + (c - 1) * d.x - s * d.y;
+    r.dy_mm = a.dy_mm + b.dy_mm + s * d.x + (c - 1) * d.y;
+    r.yaw_deg = (a.yaw_rad + b.yaw_rad) * 180 / CV_PI;
+    r.sd_dx_mm = b.sd_dx_mm;
+    r.sd_dy_mm = b.sd_dy_mm;
+    r.sd_yaw_deg = b.sd_yaw_rad * 180 / CV_PI;
+    res.placements.push_back(r);
+  }
+  return res;
+}
+
+RigCalibrationResult CalibrateRig(const CalibrationBox& box, const Clicks& clicks, const DisplayGeometry& display,
+                                  const RigCalibrationOptions& o) {
+  return CalibrateRig(std::vector<BoxPlacement>{{box, clicks}}, display, o);
 }
 
 }  // namespace mt::calib

@@ -42,6 +42,11 @@ struct RigCalibrationOptions {
   // refined model; its tsai section is that model in Tsai's terms.
   bool refine_jointly = true;
   OpenCvRefineOptions refine;
+  // With more than one placement: where each later placement really stood
+  // (a box put down by hand is a millimetre or a degree off its mark, and
+  // that alone would cost millimetres) is solved from all cameras, first
+  // with the cameras of the first placement, then jointly with them.
+  bool estimate_placements = true;
   void Check() const;
 };
 
@@ -77,12 +82,20 @@ struct StereoPairReport {
   double epipolar_rms_px = 0;        // distance of clicks in `second` from the epipolar lines of `first`
 };
 
+// Where a later placement stood against its box file (see opencv_refine.h).
+struct PlacementReport {
+  int placement = 0;  // 1 = the second clicks file
+  double dx_mm = 0, dy_mm = 0, yaw_deg = 0;
+  double sd_dx_mm = 0, sd_dy_mm = 0, sd_yaw_deg = 0;
+};
+
 struct RigCalibrationResult {
   bool ok = false;
   std::string reason;        // for the first camera that failed: "cam2: ..."
   std::string failed_camera;
   std::vector<CameraReport> cameras;
   std::vector<StereoPairReport> pairs;
+  std::vector<PlacementReport> placements;  // placements after the first, when estimated
   Calibration calibration;   // as written to the calibration file
 };
 

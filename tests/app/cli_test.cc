@@ -187,6 +187,11 @@ TEST(CliCalibrate, TwoPlacementsOfTheBox) {
   }
   EXPECT_TRUE(named) << j.dump();
   EXPECT_NE(r.err.find(clicks_b + ": cam0: points[" + std::to_string(idx) + "]"), std::string::npos) << r.err;
+  // where the second box stood, against its file (here: on its mark)
+  ASSERT_EQ(j["placements"].size(), 1u);
+  EXPECT_EQ(j["placements"][0]["clicks"], clicks_b);
+  EXPECT_LT(std::abs(j["placements"][0]["dx_mm"].get<double>()), 0.5);
+  EXPECT_LT(std::abs(j["placements"][0]["yaw_deg"].get<double>()), 0.3);
   r = Exec("calibrate" + both + " --box " + box_b + " --out " + f.out);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("one --box per --clicks"), std::string::npos) << r.err;

@@ -126,13 +126,16 @@ TEST(CalibrateRig, RandomRigsAgainstOpenCV) {
   EXPECT_GE(better_than_best, 2 * n * 9 / 10);
 }
 
-// The box clicked at two places (the second turned 45 deg and moved): on the
-// same kind of random rigs the triangulation error halves and the issue's
-// 0.6 mm holds on nine rigs in ten.
+// The box clicked at two places (the second turned 45 deg and moved, and put
+// down 1.8 mm and 0.8 deg off its mark, as a hand would): on the same kind of
+// random rigs the triangulation error halves, the 0.6 mm holds on
+// seven rigs in eight, and where the second box stood is found to a tenth of
+// a millimetre.
 TEST(CalibrateRig, TwoPlacementsOfTheBox) {
   std::vector<double> one, two;
   const int n = 16;
   int half_of_opencv = 0;
+  double worst_pose_mm = 0;
   for (int s = 0; s < n; ++s) {
     std::mt19937_64 rng(4000 + s);
     std::uniform_real_distribution<double> u(0, 1);
@@ -148,9 +151,11 @@ TEST(CalibrateRig, TwoPlacementsOfTheBox) {
       const cv::Point2d centre(rig.display.width_mm / 2 + 60 * (u(rng) - 0.5),
                                rig.display.height_mm / 2 + 50 * (u(rng) - 0.5));
       const sim::SimBox box = sim::MakeSimBox(rig.display, size, centre, 4, 3, "box", yaw + 45 * k);
+      const sim::SimBox stood =
+          k ? sim::MakeSimBox(rig.display, size, centre + cv::Point2d(1.5, -1.0), 4, 3, "box", yaw + 45 + 0.8) : box;
       sim::ClickOptions co;
       co.seed = 17 * s + 3 + k;
-      placements.push_back({box.box, sim::SimulateClicks(rig, box, co)});
+      placements.push_back({box.box, sim::SimulateClicks(rig, stood, co)});
     }
     double rms[2];
     for (int k = 0; k < 2; ++k) {
@@ -160,6 +165,14 @@ TEST(CalibrateRig, TwoPlacementsOfTheBox) {
       std::vector<CameraModel> est;
       for (const auto& c : r.calibration.cameras) est.push_back(c.model);
       rms[k] = mt::testing::TriangulationRms(rig.cameras, est, rig.display);
+      if (k == 1) {
+        ASSERT_EQ(r.placements.size(), 1u);
+        const PlacementReport& pl = r.placements[0];
+        EXPECT_NEAR(pl.dx_mm, 1.5, 0.15) << "rig " << s;
+        EXPECT_NEAR(pl.dy_mm, -1.0, 0.15) << "rig " << s;
+        EXPECT_NEAR(pl.yaw_deg, 0.8, 0.1) << "rig " << s;
+        worst_pose_mm = std::max({worst_pose_mm, std::abs(pl.dx_mm - 1.5), std::abs(pl.dy_mm + 1.0)});
+      }
     }
     const auto [merged_box, merged_clicks] = mt::testing::MergePlacements(placements);
     const double cv_two =
@@ -178,7 +191,8 @@ TEST(CalibrateRig, TwoPlacementsOfTheBox) {
   EXPECT_LT(two[n / 2], 0.6 * one[n / 2]);
   EXPECT_LT(two[n / 2], 0.45);
   EXPECT_GE(within, n * 7 / 8);
-  std::printf("<= 0.5 x the best OpenCV on %d of %d\n", half_of_opencv, n);
+  std::printf("<= 0.5 x the best OpenCV on %d of %d; second placement found to %.3f mm\n", half_of_opencv, n,
+              worst_pose_mm);
   EXPECT_GE(half_of_opencv, n / 2);
 }
 
