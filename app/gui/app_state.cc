@@ -24,14 +24,7 @@ AppState::AppState(const AppOptions& o) : options_(o), playing_(o.playing) {
     live_ = true;
     source_label_ = "live cameras";
   } else if (o.session_dir.empty()) {
-    sim::SimSourceOptions so;
-    so.seed = o.seed;
-    if (o.calibration_scene) {
-      so.scene.hands = 0;
-      so.scene.person = false;
-      so.render.calibration_box = sim::MakeSimBox48(sim::MakeRig(so.rig).display);
-    }
-    auto s = std::make_unique<sim::SimSource>(so);
+    auto s = MakeSim(0);
     sim_ = s.get();
     calibration_ = s->rig().ToCalibration();
     display_ = s->rig().display;
@@ -215,21 +208,84 @@ const cv::Mat& AppState::image(int cam) const {
   return cam < static_cast<int>(current_.frames.size()) ? current_.frames[cam].image : empty;
 }
 
+std::unique_ptr<sim::SimSource> AppState::MakeSim(int placement) const {
+  sim::SimSourceOptions so;
+  so.seed = options_.seed;
+  if (options_.calibration_scene) {
+    so.scene.hands = 0;
+    so.scene.person = false;
+    const DisplayGeometry d = sim::MakeRig(so.rig).display;
+    so.render.calibration_box = placement == 0 ? sim::MakeSimBox48(d) : sim::MakeSimBox48Second(d);
+  }
+  return std::make_unique<sim::SimSource>(so);
+}
+
+bool AppState::HasPlacement(int k) const {
+  if (k == 0 || (k == 1 && sim_)) return true;
+  return k == 1 && session_ && std::filesystem::exists(options_.session_dir + "/box48_b.json");
+}
+
+CalibrationBox AppState::PlacementBox(int k) const {
+  if (sim_) return k == 0 ? sim::MakeSimBox48(display_).box : sim::MakeSimBox48Second(display_).box;
+  if (session_) {
+    const std::string p = options_.session_dir + (k == 0 ? "/box48.json" : "/box48_b.json");
+    if (std::filesystem::exists(p)) return ReadBoxFile(p);
+  }
+  return DefaultBox48(display_);
+}
+
+std::string AppState::PlacementClicksPath(int k) const {
+  const std::string& p = options_.clicks_path;
+  if (k == 0 || p.empty()) return p;
+  const auto dot = p.rfind('.');
+  const auto slash = p.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return p + "_b";
+  return p.substr(0, dot) + "_b" + p.substr(dot);
+}
+
+void AppState::SetCalibrationPlacement(int k) {
+  if (k == placement_ || !HasPlacement(k)) return;
+  placement_ = k;
+  calib_.reset();  // the other placement's clicks resume from its file
+  if (sim_ && options_.calibration_scene) {
+    // the simulated rig shows the box where this placement stands
+    auto s = MakeSim(k);
+    sim_ = s.get();
+    pump_.reset();
+    source_ = std::move(s);
+    if (options_.background_fetch) pump_ = std::make_unique<FramePump>(source_.get());
+    const int f = std::max(0, frame_index_);
+    frame_index_ = -1;
+    Seek(f);
+  }
+}
+
+const calib::RigCalibrationResult& AppState::SolveCalibration() {
+  CalibrationSession& s = calibration_session();
+  std::vector<calib::BoxPlacement> placements;
+  for (int k = 0; k < 2; ++k) {
+    if (k == placement_) {
+      placements.push_back(s.AsPlacement());
+      continue;
+    }
+    const std::string path = PlacementClicksPath(k);
+    if (!HasPlacement(k) || path.empty() || !std::filesystem::exists(path)) continue;
+    calib::BoxPlacement pl{PlacementBox(k), {}};
+    pl.clicks = ReadClicksFile(path, static_cast<int>(pl.box.points_in_display.size()));
+    placements.push_back(std::move(pl));
+  }
+  return s.Solve(options_.calibration_path, placements.size() > 1 ? placements : std::vector<calib::BoxPlacement>{});
+}
+
 CalibrationSession& AppState::calibration_session() {
   if (!calib_) {
-    CalibrationBox box = DefaultBox48(display_);
-    if (sim_) {
-      box = sim::MakeSimBox48(display_).box;
-    } else if (session_) {
-      const std::string p = options_.session_dir + "/box48.json";
-      if (std::filesystem::exists(p)) box = ReadBoxFile(p);
-    }
+    const CalibrationBox box = PlacementBox(placement_);
     std::vector<cv::Size> sizes;
     for (size_t c = 0; c < camera_names_.size(); ++c) {
       const cv::Mat& img = image(static_cast<int>(c));
       sizes.push_back(img.empty() ? cv::Size(640, 480) : img.size());
     }
-    calib_ = std::make_unique<CalibrationSession>(box, display_, camera_names_, sizes, options_.clicks_path);
+    calib_ = std::make_unique<CalibrationSession>(box, display_, camera_names_, sizes, PlacementClicksPath(placement_));
   }
   return *calib_;
 }

@@ -106,8 +106,18 @@ class AppState {
   mirror::DetectionScore FrameScore() const;
   bool has_groundtruth() const { return sim_ != nullptr || (session_ && !session_->groundtruth_views.empty()); }
 
-  // The calibration workflow (created on first use).
+  // The calibration workflow (created on first use), for the placement of
+  // the box being clicked: 0 at its first mark, 1 at its second (clicks to
+  // clicks_b.json; the simulated rig then shows the box there).
   CalibrationSession& calibration_session();
+  int calibration_placement() const { return placement_; }
+  // Whether there is a box file for that placement (the simulator and a
+  // session with box48_b.json have one).
+  bool HasPlacement(int k) const;
+  void SetCalibrationPlacement(int k);
+  std::string PlacementClicksPath(int k) const;
+  // Solves from every placement that has clicks; writes the calibration file.
+  const calib::RigCalibrationResult& SolveCalibration();
   bool calibrating = false;  // camera panes take clicks
   ImVec2 solve_button_min, solve_button_max;  // where the Solve button was drawn (tests)
   // The view the window shows (a Layout; the status bar's selector), and for
@@ -170,6 +180,9 @@ class AppState {
   std::map<int, std::deque<cv::Vec3d>> track_trails_;
   std::vector<mirror::DetectorStages> stages_;
   std::unique_ptr<CalibrationSession> calib_;
+  int placement_ = 0;
+  CalibrationBox PlacementBox(int k) const;
+  std::unique_ptr<sim::SimSource> MakeSim(int placement) const;
   std::vector<cv::Point3d> box_points_;
   bool live_ = false;
   std::unique_ptr<SessionRecorder> recorder_;

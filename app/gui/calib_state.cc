@@ -32,10 +32,19 @@ CalibrationSession::CalibrationSession(CalibrationBox box, DisplayGeometry displ
     cc.points.resize(n);
     cc.reflections.resize(n);
     cc.display_corners.resize(4);
+    // Targets are clicked in order (points, reflections, corners), so on a
+    // resume every empty entry before the last click was marked not visible.
+    int last_g = -1, last_i = -1;
+    for (int g = 0; g < 3; ++g) {
+      const auto& list = List(static_cast<int>(c), static_cast<ClickGroup>(g));
+      for (size_t i = 0; i < list.size(); ++i)
+        if (list[i]) last_g = g, last_i = static_cast<int>(i);
+    }
     for (int g = 0; g < 3; ++g) {
       const auto& list = List(static_cast<int>(c), static_cast<ClickGroup>(g));
       decided_[c][g].assign(list.size(), 0);
-      for (size_t i = 0; i < list.size(); ++i) decided_[c][g][i] = list[i].has_value();
+      for (size_t i = 0; i < list.size(); ++i)
+        decided_[c][g][i] = list[i].has_value() || g < last_g || (g == last_g && static_cast<int>(i) < last_i);
     }
   }
 }
@@ -153,8 +162,10 @@ std::optional<cv::Point2d> CalibrationSession::Predict(int cam, ClickTarget t) c
   return p;
 }
 
-const calib::RigCalibrationResult& CalibrationSession::Solve(const std::string& calibration_path) {
-  result_ = calib::CalibrateRig(box_, clicks_, display_, calib::RigCalibrationOptions{});
+const calib::RigCalibrationResult& CalibrationSession::Solve(const std::string& calibration_path,
+                                                            const std::vector<calib::BoxPlacement>& placements) {
+  result_ = placements.empty() ? calib::CalibrateRig(box_, clicks_, display_, calib::RigCalibrationOptions{})
+                               : calib::CalibrateRig(placements, display_, calib::RigCalibrationOptions{});
   if (result_->ok && !calibration_path.empty()) WriteCalibrationFile(calibration_path, result_->calibration);
   return *result_;
 }

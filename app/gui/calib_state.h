@@ -58,8 +58,11 @@ class CalibrationSession {
   std::optional<cv::Point2d> Predict(int cam, ClickTarget t) const;
 
   // Solves every camera (Tsai, all click groups); writes the calibration file
-  // when it succeeds. Returns the result (also kept).
-  const calib::RigCalibrationResult& Solve(const std::string& calibration_path);
+  // when it succeeds. Returns the result (also kept). With placements, from
+  // all of them (this one among them, in their order).
+  const calib::RigCalibrationResult& Solve(const std::string& calibration_path,
+                                           const std::vector<calib::BoxPlacement>& placements = {});
+  calib::BoxPlacement AsPlacement() const { return {box_, clicks_}; }
   const std::optional<calib::RigCalibrationResult>& result() const { return result_; }
   const std::vector<std::string>& cameras() const { return cameras_; }
   int ClickCount(int cam) const;

@@ -116,6 +116,18 @@ void DrawCalibrationPanel(AppState& app, ImVec2 pos, ImVec2 size) {
   ImGui::TextWrapped("Click each box point in every camera (a magnifier follows the cursor; clicks snap to the dot), "
                      "then the mirror images, then the display corners. Drag a click to correct it. Clicks save to %s.",
                      s.clicks_path().c_str());
+  // The box at a second mark (turned, moved) calibrates cameras that saw one
+  // face of it; Solve uses every placement with clicks.
+  ImGui::TextUnformatted("Box at:");
+  for (int k = 0; k < 2; ++k) {
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!app.HasPlacement(k));
+    if (ImGui::RadioButton(k == 0 ? "first mark" : "second mark", app.calibration_placement() == k))
+      app.SetCalibrationPlacement(k);
+    ImGui::EndDisabled();
+    if (k == 1 && !app.HasPlacement(1) && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+      ImGui::SetTooltip("needs box48_b.json (the box's points at its second mark) in the session");
+  }
   // The box seen from above, turned as it stands: the next point of the first
   // camera that still needs one is highlighted.
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
@@ -152,9 +164,7 @@ void DrawCalibrationPanel(AppState& app, ImVec2 pos, ImVec2 size) {
   for (size_t c = 0; c < app.camera_names().size(); ++c)
     ImGui::Text("%s: %d clicks", app.camera_names()[c].c_str(), s.ClickCount(static_cast<int>(c)));
   app.solve_button_min = ImGui::GetCursorScreenPos();
-  if (ImGui::Button("Solve", ImVec2(120, 0))) {
-    s.Solve(app.options().calibration_path);
-  }
+  if (ImGui::Button("Solve", ImVec2(120, 0))) app.SolveCalibration();
   app.solve_button_max = ImVec2(app.solve_button_min.x + 120, app.solve_button_min.y + ImGui::GetFrameHeight());
   if (const auto& r = s.result()) {
     if (!r->ok) {
@@ -169,6 +179,12 @@ void DrawCalibrationPanel(AppState& app, ImVec2 pos, ImVec2 size) {
         for (const auto& sus : c.suspects)
           ImGui::TextColored(ImVec4(1, 0.6f, 0.2f, 1), "   suspect: %s %s (%.1f px)", sus.group.c_str(), sus.label.c_str(), sus.error_px);
       }
+      for (const auto& pl : r->placements)
+        ImGui::TextDisabled("second mark: the box stood %.1f, %.1f mm and %.2f deg off it", pl.dx_mm, pl.dy_mm, pl.yaw_deg);
+      for (const auto& c : r->cameras)
+        if (c.focal_from_rig)
+          ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "%s saw one face: f taken from the other cameras; click the box at its second mark",
+                             c.name.c_str());
       for (const auto& p : r->pairs)
         ImGui::TextDisabled("%s-%s: baseline %.0f mm, epipolar %.2f px", p.first.c_str(), p.second.c_str(), p.baseline_mm,
                             p.epipolar_rms_px);

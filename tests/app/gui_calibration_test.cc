@@ -174,6 +174,90 @@ TEST(GuiCalibration, ClickEveryPointInEveryPaneThenSolve) {
   EXPECT_LT(rms, 3.0);
 }
 
+// The triangulation RMS of a calibration over a grid of the display volume.
+double VolumeRms(const sim::Rig& rig, const Calibration& cal) {
+  double s2 = 0;
+  int m = 0;
+  for (double x = 40; x < rig.display.width_mm; x += 60)
+    for (double y = 30; y < rig.display.height_mm; y += 50)
+      for (double z : {0.0, 20.0, 40.0}) {
+        std::vector<stereo::Observation> obs;
+        for (const CameraModel& tm : rig.cameras) {
+          if (tm.ToCamera({x, y, z})[2] < 1) continue;
+          const cv::Point2d px = tm.Project(cv::Point3d(x, y, z));
+          if (tm.InImage(px)) obs.push_back({&cal.Find(tm.name)->model, px});
+        }
+        if (obs.size() < 2) continue;
+        if (const auto t3 = stereo::Triangulate(obs)) {
+          s2 += std::pow(cv::norm(cv::Vec3d(t3->point_in_display - cv::Point3d(x, y, z))), 2);
+          ++m;
+        }
+      }
+  return m ? std::sqrt(s2 / m) : 1e9;
+}
+
+// The box at its second mark: the simulated rig shows it there, its clicks
+// go to clicks_b.json, the first placement's resume from clicks.json, and
+// Solve uses both.
+TEST(GuiCalibration, ASecondPlacementOfTheBox) {
+  const auto dir = testing::TempDir();
+  AppOptions o = Offscreen();
+  o.calibration_scene = true;
+  o.clicks_path = (dir / "clicks.json").string();
+  o.calibration_path = (dir / "calibration.yaml").string();
+  Gui gui;
+  AppState app(o);
+  app.Seek(0);
+  const Layout L = Layout::kCalibrate;
+  gui.Settle(app, L);
+  ASSERT_TRUE(app.HasPlacement(1));
+  EXPECT_EQ(app.PlacementClicksPath(1), (dir / "clicks_b.json").string());
+  sim::ClickOptions co;
+  const sim::SimBox boxes[2] = {sim::MakeSimBox48(app.display()), sim::MakeSimBox48Second(app.display())};
+  auto click_all = [&](int k) {
+    co.seed = 11 + k;
+    const Clicks truth = sim::SimulateClicks(app.sim_rig(), boxes[k], co);
+    CalibrationSession& s = app.calibration_session();
+    for (int c = 0; c < static_cast<int>(app.camera_names().size()); ++c) {
+      const CameraClicks& t = truth.cameras.at(app.camera_names()[c]);
+      while (auto next = s.Next(c)) {
+        const auto& list = next->group == ClickGroup::kPoints        ? t.points
+                           : next->group == ClickGroup::kReflections ? t.reflections
+                                                                     : t.display_corners;
+        s.Set(c, *next, list[next->index]);
+      }
+    }
+  };
+  click_all(0);
+  const int clicked_first = app.calibration_session().ClickCount(0);
+  const Calibration one = [&] {
+    EXPECT_TRUE(app.SolveCalibration().ok);
+    return ReadCalibrationFile(o.calibration_path);
+  }();
+  const cv::Mat first_image = app.image(2).clone();
+  app.SetCalibrationPlacement(1);
+  app.Seek(0);
+  gui.Settle(app, L);
+  EXPECT_EQ(app.calibration_placement(), 1);
+  EXPECT_EQ(app.calibration_session().box().points_in_display[0], boxes[1].box.points_in_display[0]);
+  EXPECT_GT(cv::norm(first_image, app.image(2), cv::NORM_L1), 0) << "the box did not move in the picture";
+  click_all(1);
+  EXPECT_TRUE(std::filesystem::exists(dir / "clicks_b.json"));
+  const calib::RigCalibrationResult& r = app.SolveCalibration();
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_EQ(r.placements.size(), 1u);
+  const Calibration two = ReadCalibrationFile(o.calibration_path);
+  const double rms_one = VolumeRms(app.sim_rig(), one), rms_two = VolumeRms(app.sim_rig(), two);
+  std::printf("GUI calibration: one placement %.3f mm, two %.3f mm\n", rms_one, rms_two);
+  EXPECT_LT(rms_two, rms_one);
+  // back at the first mark its clicks are still there, and what was marked
+  // not visible before the last click stays so
+  app.SetCalibrationPlacement(0);
+  EXPECT_EQ(app.calibration_session().ClickCount(0), clicked_first);
+  const auto next = app.calibration_session().Next(0);
+  if (next) EXPECT_EQ(next->group, ClickGroup::kCorners) << "only targets after the last click are asked again";
+}
+
 TEST(GuiTuning, MovingASliderChangesTheDetectionsOnThePausedFrame) {
   Gui gui;
   AppState app(Offscreen());
