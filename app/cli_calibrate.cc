@@ -108,6 +108,14 @@ int RunCalibrate(const CalibrateArgs& a) {
                               {"sd", k < static_cast<int>(c.refinement.stddev.size()) ? Finite(c.refinement.stddev[k])
                                                                                       : nlohmann::json(nullptr)}};
     }
+    nlohmann::json residuals = nlohmann::json::array();
+    for (const auto& e : c.residuals)
+      residuals.push_back({{"clicks", a.clicks[e.placement]},
+                           {"group", e.group},
+                           {"index", e.index},
+                           {"label", e.label},
+                           {"dx_px", e.error_px.x},
+                           {"dy_px", e.error_px.y}});
     cams.push_back({{"name", c.name},
                     {"method", c.tsai.coplanar ? "coplanar" : "non-coplanar"},
                     {"points", c.points},
@@ -120,7 +128,8 @@ int RunCalibrate(const CalibrateArgs& a) {
                     {"params", params},
                     {"focal_from_rig", c.focal_from_rig},
                     {"refined", refined},
-                    {"suspects", suspects}});
+                    {"suspects", suspects},
+                    {"residuals", residuals}});
   }
   nlohmann::json pairs = nlohmann::json::array();
   for (const auto& p : r.pairs)

@@ -272,6 +272,12 @@ RigCalibrationResult CalibrateRigAt(const std::vector<BoxPlacement>& placements,
       t = ToTsaiModel(cal.model, c.constants);
     }
     cal.reprojection_rms_px = rep.opencv_rms_px;
+    const std::vector<cv::Point2d> final_px = cal.model.Project(w);
+    for (size_t k = 0; k < final_px.size(); ++k) {
+      const std::string& label = g.points[k].label;
+      rep.residuals.push_back({g.source[k].placement, g.source[k].group, g.source[k].index,
+                               label.substr(label.rfind(' ') + 1), final_px[k] - g.points[k].pixel});
+    }
     cal.tsai = TsaiSection{t.f, t.kappa1, t.sx, t.cx_px, t.cy_px, t.dx_mm, t.dy_mm};
     res.calibration.cameras.push_back(cal);
     res.cameras.push_back(std::move(rep));

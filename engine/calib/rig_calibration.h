@@ -60,6 +60,15 @@ struct SuspectClick {
   int placement = 0;   // which placement of the box (0 = the first clicks file)
 };
 
+// One click against the calibration written to the file.
+struct PointResidual {
+  int placement = 0;
+  std::string group;   // "points", "reflections", "display_corners"
+  int index = 0;
+  std::string label;
+  cv::Point2d error_px;  // projected - clicked
+};
+
 struct CameraReport {
   std::string name;
   int points = 0, reflections = 0, display_corners = 0;
@@ -70,6 +79,7 @@ struct CameraReport {
   bool refined = false;         // the exported model is the joint refinement's
   OpenCvRefineResult refinement;
   std::vector<SuspectClick> suspects;
+  std::vector<PointResidual> residuals;  // every click used, through the model in the file
 };
 
 struct StereoPairReport {

@@ -124,6 +124,12 @@ TEST(CliCalibrate, WritesTheCalibrationAndSummarisesIt) {
     EXPECT_TRUE(c["params"].contains("f"));
     EXPECT_TRUE(c["params"]["f"]["sd"].is_number());
     EXPECT_TRUE(c["suspects"].empty());
+    // every click's residual through the written model
+    EXPECT_EQ(c["residuals"].size(),
+              static_cast<size_t>(c["points"].get<int>() + c["reflections"].get<int>() + c["display_corners"].get<int>()));
+    double s2 = 0;
+    for (const auto& e : c["residuals"]) s2 += std::pow(e["dx_px"].get<double>(), 2) + std::pow(e["dy_px"].get<double>(), 2);
+    EXPECT_NEAR(std::sqrt(s2 / c["residuals"].size()), c["opencv_rms_px"].get<double>(), 1e-6);
   }
   EXPECT_EQ(j["pairs"].size(), 3u);
   const mt::Calibration cal = mt::ReadCalibrationFile(f.out);
