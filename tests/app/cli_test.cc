@@ -188,7 +188,9 @@ TEST(CliCalibrate, TwoPlacementsOfTheBox) {
   for (const auto& p : f.clicks_data.cameras.at("cam1").points) points_one += p.has_value();
   bool named = false;
   for (const auto& c : j["cameras"]) {
-    if (c["name"] == "cam1") EXPECT_GT(c["points"].get<int>(), points_one);  // both placements' points
+    if (c["name"] == "cam1") {
+      EXPECT_GT(c["points"].get<int>(), points_one);  // both placements' points
+    }
     for (const auto& s : c["suspects"]) named = named || (c["name"] == "cam0" && s["clicks"] == clicks_b && s["index"] == idx);
   }
   EXPECT_TRUE(named) << j.dump();

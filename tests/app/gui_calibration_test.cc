@@ -255,7 +255,9 @@ TEST(GuiCalibration, ASecondPlacementOfTheBox) {
   app.SetCalibrationPlacement(0);
   EXPECT_EQ(app.calibration_session().ClickCount(0), clicked_first);
   const auto next = app.calibration_session().Next(0);
-  if (next) EXPECT_EQ(next->group, ClickGroup::kCorners) << "only targets after the last click are asked again";
+  if (next) {
+    EXPECT_EQ(next->group, ClickGroup::kCorners) << "only targets after the last click are asked again";
+  }
 }
 
 TEST(GuiTuning, MovingASliderChangesTheDetectionsOnThePausedFrame) {

@@ -58,7 +58,7 @@ TEST(ToTsaiModel, RecoversTheTsaiCameraOfAnExport) {
   EXPECT_NEAR(back.tz_mm, t.tz_mm, 1e-12);
   // both project a point in front of the camera to within a few hundredths of a pixel
   const cv::Matx33d Rt = t.R().t();
-  for (const cv::Vec3d pc : {cv::Vec3d(0, 0, 300), cv::Vec3d(150, 100, 300), cv::Vec3d(-160, -110, 280)}) {
+  for (const cv::Vec3d& pc : {cv::Vec3d(0, 0, 300), cv::Vec3d(150, 100, 300), cv::Vec3d(-160, -110, 280)}) {
     const cv::Vec3d w = Rt * (pc - t.T());
     cv::Point2d a, b;
     ASSERT_TRUE(t.Project(cv::Point3d(w[0], w[1], w[2]), &a));
