@@ -68,9 +68,33 @@ TEST(CalibrateRig, TriangulatesTheDisplayVolumeBetterThanOpenCV) {
   }
 }
 
-// Rigs drawn at random: camera height 20-50 mm, field of view 55-75 deg,
-// boxes 110-210 x 80-140 x 40-90 mm turned 10-35 deg and off centre. What
-// holds over them is what a user can expect from a new monitor: against
+// A rig and a box drawn at random: camera height 20-50 mm, field of view
+// 55-75 deg, boxes 110-210 x 80-140 x 40-90 mm turned 10-35 deg; Centre()
+// draws where one stands, up to 30 x 25 mm off the display's centre.
+struct RandomSetup {
+  std::mt19937_64 rng;
+  std::uniform_real_distribution<double> u{0, 1};
+  sim::RigOptions options;
+  sim::Rig rig;
+  cv::Vec3d size;
+  double yaw_deg = 0;
+  RandomSetup(uint64_t draw_seed, uint64_t rig_seed) : rng(draw_seed) {
+    options.seed = rig_seed;
+    options.height_mm = 20 + 30 * u(rng);
+    options.hfov_deg = 55 + 20 * u(rng);
+    rig = sim::MakeRig(options);
+    // drawn z, y, x (the order the figures in the README were measured with)
+    const double z = 40 + 50 * u(rng), y = 80 + 60 * u(rng), x = 110 + 100 * u(rng);
+    size = cv::Vec3d(x, y, z);
+    yaw_deg = 10 + 25 * u(rng);
+  }
+  cv::Point2d Centre() {
+    const double y = rig.display.height_mm / 2 + 50 * (u(rng) - 0.5);  // y first, as measured
+    return {rig.display.width_mm / 2 + 60 * (u(rng) - 0.5), y};
+  }
+};
+
+// Rigs drawn at random (RandomSetup). What holds over them is what a user can expect from a new monitor: against
 // OpenCV's calibrateCamera with its default flags, better with box points
 // only and at most half of it with all groups on every rig; against the best
 // of three flag choices picked per rig with the truth, better in nine
@@ -80,17 +104,12 @@ TEST(CalibrateRig, RandomRigsAgainstOpenCV) {
   int half_of_opencv = 0, better_than_best = 0;
   const int n = 24;
   for (int s = 0; s < n; ++s) {
-    std::mt19937_64 rng(2000 + s);
-    std::uniform_real_distribution<double> u(0, 1);
-    sim::RigOptions ro;
-    ro.seed = 700 + s;
-    ro.height_mm = 20 + 30 * u(rng);
-    ro.hfov_deg = 55 + 20 * u(rng);
-    const sim::Rig rig = sim::MakeRig(ro);
-    const cv::Vec3d size(110 + 100 * u(rng), 80 + 60 * u(rng), 40 + 50 * u(rng));
-    const double yaw = 10 + 25 * u(rng);
-    const cv::Point2d centre(rig.display.width_mm / 2 + 60 * (u(rng) - 0.5), rig.display.height_mm / 2 + 50 * (u(rng) - 0.5));
-    const sim::SimBox box = sim::MakeSimBox(rig.display, size, centre, 4, 3, "box", yaw);
+    RandomSetup setup(2000 + s, 700 + s);
+    const sim::Rig& rig = setup.rig;
+    const sim::RigOptions& ro = setup.options;
+    const cv::Vec3d& size = setup.size;
+    const double yaw = setup.yaw_deg;
+    const sim::SimBox box = sim::MakeSimBox(rig.display, size, setup.Centre(), 4, 3, "box", yaw);
     sim::ClickOptions co;
     co.seed = 31 * s + 5;
     const Clicks clicks = sim::SimulateClicks(rig, box, co);
@@ -137,19 +156,13 @@ TEST(CalibrateRig, TwoPlacementsOfTheBox) {
   int half_of_opencv = 0;
   double worst_pose_mm = 0;
   for (int s = 0; s < n; ++s) {
-    std::mt19937_64 rng(4000 + s);
-    std::uniform_real_distribution<double> u(0, 1);
-    sim::RigOptions ro;
-    ro.seed = 900 + s;
-    ro.height_mm = 20 + 30 * u(rng);
-    ro.hfov_deg = 55 + 20 * u(rng);
-    const sim::Rig rig = sim::MakeRig(ro);
-    const cv::Vec3d size(110 + 100 * u(rng), 80 + 60 * u(rng), 40 + 50 * u(rng));
-    const double yaw = 10 + 25 * u(rng);
+    RandomSetup setup(4000 + s, 900 + s);
+    const sim::Rig& rig = setup.rig;
+    const cv::Vec3d& size = setup.size;
+    const double yaw = setup.yaw_deg;
     std::vector<BoxPlacement> placements;
     for (int k = 0; k < 2; ++k) {
-      const cv::Point2d centre(rig.display.width_mm / 2 + 60 * (u(rng) - 0.5),
-                               rig.display.height_mm / 2 + 50 * (u(rng) - 0.5));
+      const cv::Point2d centre = setup.Centre();
       const sim::SimBox box = sim::MakeSimBox(rig.display, size, centre, 4, 3, "box", yaw + 45 * k);
       const sim::SimBox stood =
           k ? sim::MakeSimBox(rig.display, size, centre + cv::Point2d(1.5, -1.0), 4, 3, "box", yaw + 45 + 0.8) : box;
