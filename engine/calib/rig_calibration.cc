@@ -110,10 +110,6 @@ double RelativeFocalSd(const TsaiResult& r) {
 // resolution and with or without a data sheet.
 double FocalOverWidth(const TsaiCamera& c, cv::Size image_size) { return c.f / c.dpy() / image_size.width; }
 
-}  // namespace
-
-namespace {
-
 // Every click of later placements moves with its placement's pose (display
 // corners stay); the first placement defines the frame.
 std::vector<int> MovesWith(const Gathered& g) {
