@@ -13,6 +13,9 @@ function(mt_target_defaults target)
     # -O1: sanitizers need no more, and it compiles far faster than -O2
     target_compile_options(${target} PRIVATE -O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+    # tests that sweep many simulated rigs run a few under the sanitizers
+    # (memory safety), the whole sweep and its statistics in the release build
+    target_compile_definitions(${target} PRIVATE MT_SANITIZED=1)
   endif()
 endfunction()
 

@@ -29,7 +29,7 @@ mt_add_library(mt_sim
 
 find_package(Ceres REQUIRED)
 mt_add_library(mt_calib
-  SOURCES calib/tsai_model.cc calib/tsai.cc calib/opencv_export.cc calib/opencv_refine.cc calib/rig_calibration.cc
+  SOURCES calib/tsai_model.cc calib/tsai.cc calib/opencv_export.cc calib/opencv_refine.cc calib/covariance.cc calib/rig_calibration.cc
   DEPS mt_io Ceres::ceres opencv_calib3d)
 
 mt_add_library(mt_stereo

@@ -7,6 +7,8 @@
 #include <ceres/rotation.h>
 #include <opencv2/calib3d.hpp>
 
+#include "engine/calib/covariance.h"
+
 namespace mt::calib {
 namespace {
 
@@ -163,28 +165,35 @@ std::vector<OpenCvRefineResult> RefineOpenCvModels(const std::vector<RefineCamer
   ceres::Solver::Summary sum;
   ceres::Solve(so, &problem, &sum);
 
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = -1;
-  ceres::Covariance cov(co);
-  std::vector<const double*> blocks;
-  for (auto& x : b) blocks.insert(blocks.end(), {x.k, x.d, x.r, x.t});
-  const bool have_cov = cov.Compute(blocks, &problem);
+  // standard deviations from the Jacobian: every free camera, the rig-wide
+  // means, every estimated placement
+  std::vector<double*> blocks;
+  std::vector<int> camera_offset(cams.size(), -1), pose_offset(pose_blocks.size(), -1);
+  int n_params = 0;
+  for (size_t c = 0; c < cams.size(); ++c) {
+    if (cams[c].options.hold_camera) continue;
+    camera_offset[c] = n_params;
+    for (double* block : {b[c].k, b[c].d, b[c].r, b[c].t}) blocks.push_back(block);
+    n_params += 14;
+  }
+  if (joint) blocks.push_back(mean), n_params += 2;
+  for (size_t k = 0; k < pose_blocks.size(); ++k)
+    if (pose_used[k]) {
+      pose_offset[k] = n_params;
+      blocks.push_back(pose_blocks[k].data());
+      n_params += 3;
+    }
+  const JacobianCovariance jc = CovarianceFromJacobian(problem, blocks);
+  auto sd = [&](int i) { return std::sqrt(std::max(0.0, jc.covariance(i, i))); };
   for (size_t k = 0; k < pose_blocks.size(); ++k) {
     PlacementPose& pp = (*poses)[k];
     pp.dx_mm = pose_blocks[k][0];
     pp.dy_mm = pose_blocks[k][1];
     pp.yaw_rad = pose_blocks[k][2];
-    if (!pose_used[k]) continue;
-    ceres::Covariance pc(co);
-    const std::vector<std::pair<const double*, const double*>> pair = {{pose_blocks[k].data(), pose_blocks[k].data()}};
-    if (pc.Compute(pair, &problem)) {
-      double m3[9];
-      pc.GetCovarianceBlock(pose_blocks[k].data(), pose_blocks[k].data(), m3);
-      pp.sd_dx_mm = std::sqrt(std::max(0.0, m3[0]));
-      pp.sd_dy_mm = std::sqrt(std::max(0.0, m3[4]));
-      pp.sd_yaw_rad = std::sqrt(std::max(0.0, m3[8]));
-    }
+    if (pose_offset[k] < 0) continue;
+    pp.sd_dx_mm = sd(pose_offset[k]);
+    pp.sd_dy_mm = sd(pose_offset[k] + 1);
+    pp.sd_yaw_rad = sd(pose_offset[k] + 2);
   }
 
   for (size_t c = 0; c < cams.size(); ++c) {
@@ -210,12 +219,8 @@ std::vector<OpenCvRefineResult> RefineOpenCvModels(const std::vector<RefineCamer
       res.max_px = std::max(res.max_px, e);
     }
     res.rms_px = px.empty() ? 0 : std::sqrt(s2 / px.size());
-    if (have_cov) {
-      const std::vector<const double*> mine = {x.k, x.d, x.r, x.t};
-      Eigen::Matrix<double, 14, 14, Eigen::RowMajor> m14;
-      cov.GetCovarianceMatrix(mine, m14.data());
-      for (int i = 0; i < 14; ++i) res.stddev.push_back(std::sqrt(std::max(0.0, m14(i, i))));
-    }
+    if (camera_offset[c] >= 0)
+      for (int i = 0; i < 14; ++i) res.stddev.push_back(sd(camera_offset[c] + i));
   }
   return out;
 }

@@ -13,6 +13,8 @@
 #include <Eigen/Dense>
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
+
+#include "engine/calib/covariance.h"
 #include <unsupported/Eigen/NonLinearOptimization>
 #include <unsupported/Eigen/NumericalDiff>
 
@@ -478,41 +480,15 @@ void Finish(const std::vector<TsaiPoint>& pts, const std::vector<cv::Point3d>& w
   for (double* blk : {b.ang, b.txy, b.tz, b.kappa, b.f, b.sx, b.c})
     if (!problem->IsParameterBlockConstant(blk)) blocks.push_back(blk);
   // Covariance (J^T J)^-1 of the free parameters, from the Jacobian at the
-  // solution. Columns are scaled to unit norm first: angles, millimetres,
-  // pixels and kappa1 differ by ten orders of magnitude. A direction the data
-  // cannot see gets an infinite variance, not a zero one.
-  ceres::Problem::EvaluateOptions eo;
-  eo.parameter_blocks = blocks;
-  double cost = 0;
-  ceres::CRSMatrix crs;
-  problem->Evaluate(eo, &cost, nullptr, nullptr, &crs);
+  // solution, scaled by the residual variance.
+  const JacobianCovariance jc = CovarianceFromJacobian(*problem, blocks);
   std::vector<const Named*> free_params;
   for (const auto& nm : named)
     if (st.free & nm.bit) free_params.push_back(&nm);
   const int n_free = static_cast<int>(free_params.size());
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(crs.num_rows, crs.num_cols);
-  for (int r = 0; r < crs.num_rows; ++r)
-    for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) J(r, crs.cols[k]) = crs.values[k];
-  Eigen::VectorXd scale_cols = J.colwise().norm().transpose();
-  for (int k = 0; k < scale_cols.size(); ++k)
-    if (scale_cols(k) == 0) scale_cols(k) = 1;
-  const Eigen::MatrixXd Js = J * scale_cols.cwiseInverse().asDiagonal();
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Js, Eigen::ComputeThinV);
-  const Eigen::VectorXd sv = svd.singularValues();
-  Eigen::MatrixXd inv_s = Eigen::MatrixXd::Zero(sv.size(), sv.size());
-  bool singular = false;
-  for (int k = 0; k < sv.size(); ++k) {
-    if (sv(k) > 1e-12 * sv(0)) {
-      inv_s(k, k) = 1.0 / (sv(k) * sv(k));
-    } else {
-      singular = true;
-    }
-  }
   const double dof = std::max(1.0, 2.0 * pts.size() - n_free);
-  const Eigen::MatrixXd cov_s = svd.matrixV() * inv_s * svd.matrixV().transpose();
-  res->covariance = scale_cols.cwiseInverse().asDiagonal() * cov_s * scale_cols.cwiseInverse().asDiagonal();
-  res->covariance *= 2 * cost / dof;
-  const bool have_cov = !singular && crs.num_cols == n_free;
+  res->covariance = jc.covariance * (2 * jc.cost / dof);
+  const bool have_cov = !jc.singular && jc.covariance.cols() == n_free;
   const std::map<std::string, double> value = {
       {"rx_rad", cam.rx_rad}, {"ry_rad", cam.ry_rad}, {"rz_rad", cam.rz_rad}, {"tx_mm", cam.tx_mm},
       {"ty_mm", cam.ty_mm},   {"tz_mm", cam.tz_mm},   {"kappa1", cam.kappa1}, {"f", cam.f},

@@ -122,12 +122,17 @@ inline std::pair<CalibrationBox, Clicks> MergePlacements(const std::vector<calib
 // The best OpenCV does on these clicks over three usual choices of its
 // flags (picked per rig with the truth, which no user could): default,
 // k3 fixed, and k3 fixed with no tangential terms and a fixed aspect ratio.
+// default_flags_rms, when given, receives the default flags' figure.
 inline double BestOpenCvTriangulationRms(const std::vector<CameraModel>& truth, const CalibrationBox& box,
-                                         const Clicks& clicks, const DisplayGeometry& d, bool all_groups) {
+                                         const Clicks& clicks, const DisplayGeometry& d, bool all_groups,
+                                         double* default_flags_rms = nullptr) {
   double best = 1e300;
   const int choices[3] = {0, cv::CALIB_FIX_K3, cv::CALIB_FIX_K3 | cv::CALIB_ZERO_TANGENT_DIST | cv::CALIB_FIX_ASPECT_RATIO};
-  for (const int flags : choices)
-    best = std::min(best, TriangulationRms(truth, OpenCvBaseline(box, clicks, d, all_groups, flags), d));
+  for (const int flags : choices) {
+    const double rms = TriangulationRms(truth, OpenCvBaseline(box, clicks, d, all_groups, flags), d);
+    if (flags == 0 && default_flags_rms) *default_flags_rms = rms;
+    best = std::min(best, rms);
+  }
   return best;
 }
 

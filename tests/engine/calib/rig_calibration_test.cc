@@ -11,6 +11,12 @@
 namespace mt::calib {
 namespace {
 
+#ifdef MT_SANITIZED
+constexpr bool kSanitized = true;  // a few rigs only: the sanitizers slow Ceres tenfold
+#else
+constexpr bool kSanitized = false;
+#endif
+
 struct Trial {
   double ours_all = 0, ours_box = 0, cv_all = 0, cv_box = 0;
 };
@@ -102,7 +108,7 @@ struct RandomSetup {
 TEST(CalibrateRig, RandomRigsAgainstOpenCV) {
   std::vector<double> ours, ratio;
   int half_of_opencv = 0, better_than_best = 0;
-  const int n = 24;
+  const int n = kSanitized ? 3 : 24;
   for (int s = 0; s < n; ++s) {
     RandomSetup setup(2000 + s, 700 + s);
     const sim::Rig& rig = setup.rig;
@@ -122,9 +128,8 @@ TEST(CalibrateRig, RandomRigsAgainstOpenCV) {
       std::vector<CameraModel> est;
       for (const auto& c : r.calibration.cameras) est.push_back(c.model);
       rms[all] = mt::testing::TriangulationRms(rig.cameras, est, rig.display);
-      cv_rms[all] = mt::testing::BestOpenCvTriangulationRms(rig.cameras, box.box, clicks, rig.display, all);
-      cv_default[all] = mt::testing::TriangulationRms(
-          rig.cameras, mt::testing::OpenCvBaseline(box.box, clicks, rig.display, all), rig.display);
+      cv_rms[all] =
+          mt::testing::BestOpenCvTriangulationRms(rig.cameras, box.box, clicks, rig.display, all, &cv_default[all]);
     }
     std::printf("rig %2d h %2.0f fov %2.0f box %3.0fx%3.0fx%2.0f yaw %2.0f: ours all %.3f box %.3f | best opencv all %.3f box %.3f mm\n",
                 s, ro.height_mm, ro.hfov_deg, size[0], size[1], size[2], yaw, rms[1], rms[0], cv_rms[1], cv_rms[0]);
@@ -152,7 +157,7 @@ TEST(CalibrateRig, RandomRigsAgainstOpenCV) {
 // a millimetre.
 TEST(CalibrateRig, TwoPlacementsOfTheBox) {
   std::vector<double> one, two;
-  const int n = 16;
+  const int n = kSanitized ? 2 : 16;
   int half_of_opencv = 0;
   double worst_pose_mm = 0;
   for (int s = 0; s < n; ++s) {
@@ -201,11 +206,12 @@ TEST(CalibrateRig, TwoPlacementsOfTheBox) {
   const int within = static_cast<int>(std::count_if(two.begin(), two.end(), [](double v) { return v <= 0.6; }));
   std::printf("one placement: median %.3f mm, worst %.3f; two: median %.3f, worst %.3f, <= 0.6 mm on %d of %d\n",
               one[n / 2], one.back(), two[n / 2], two.back(), within, n);
+  std::printf("<= 0.5 x the best OpenCV on %d of %d; second placement found to %.3f mm\n", half_of_opencv, n,
+              worst_pose_mm);
+  if (kSanitized) return;
   EXPECT_LT(two[n / 2], 0.6 * one[n / 2]);
   EXPECT_LT(two[n / 2], 0.45);
   EXPECT_GE(within, n * 7 / 8);
-  std::printf("<= 0.5 x the best OpenCV on %d of %d; second placement found to %.3f mm\n", half_of_opencv, n,
-              worst_pose_mm);
   EXPECT_GE(half_of_opencv, n / 2);
 }
 
