@@ -225,9 +225,4 @@ std::vector<OpenCvRefineResult> RefineOpenCvModels(const std::vector<RefineCamer
   return out;
 }
 
-OpenCvRefineResult RefineOpenCvModel(const CameraModel& start, const std::vector<TsaiPoint>& points,
-                                     const OpenCvRefineOptions& o) {
-  return RefineOpenCvModels({RefineCamera{start, points, o}})[0];
-}
-
 }  // namespace mt::calib

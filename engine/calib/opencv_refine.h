@@ -71,7 +71,5 @@ struct PlacementPose {
 // weak prior: placed within a few centimetres and degrees of its mark).
 std::vector<OpenCvRefineResult> RefineOpenCvModels(const std::vector<RefineCamera>& cameras,
                                                    std::vector<PlacementPose>* poses = nullptr);
-OpenCvRefineResult RefineOpenCvModel(const CameraModel& start, const std::vector<TsaiPoint>& points,
-                                     const OpenCvRefineOptions& options);
 
 }  // namespace mt::calib

@@ -330,16 +330,14 @@ RigCalibrationResult CalibrateRig(const std::vector<BoxPlacement>& placements, c
   std::vector<PlacementPose> more = PosesAtMarks(moved);
   RigCalibrationResult res = CalibrateRigAt(moved, display, o, &more);
   for (size_t k = 0; k < poses.size(); ++k) {
-    // compose: first poses[k], then more[k] about the moved pivot
+    // first poses[k], then more[k]: both turn about the box's centroid (the
+    // second pivot is the first one moved), so the shifts and turns add
     const PlacementPose& a = poses[k];
     const PlacementPose& b = more[k];
     PlacementReport r;
     r.placement = static_cast<int>(k) + 1;
-    const double c = std::cos(b.yaw_rad), s = std::sin(b.yaw_rad);
-    const cv::Point2d moved_pivot = a.pivot + cv::Point2d(a.dx_mm, a.dy_mm);
-    const cv::Point2d d = moved_pivot - b.pivot;  // the pivots differ only by rounding
-    r.dx_mm = a.dx_mm + b.dx_mm + (c - 1) * d.x - s * d.y;
-    r.dy_mm = a.dy_mm + b.dy_mm + s * d.x + (c - 1) * d.y;
+    r.dx_mm = a.dx_mm + b.dx_mm;
+    r.dy_mm = a.dy_mm + b.dy_mm;
     r.yaw_deg = (a.yaw_rad + b.yaw_rad) * 180 / CV_PI;
     r.sd_dx_mm = b.sd_dx_mm;
     r.sd_dy_mm = b.sd_dy_mm;

@@ -68,6 +68,15 @@ AppOptions Offscreen() {
   return o;
 }
 
+// The calibration scene of the simulated rig, its files in dir.
+AppOptions CalibrationScene(const std::filesystem::path& dir) {
+  AppOptions o = Offscreen();
+  o.calibration_scene = true;
+  o.clicks_path = (dir / "clicks.json").string();
+  o.calibration_path = (dir / "calibration.yaml").string();
+  return o;
+}
+
 // The triangulation RMS of a calibration over the display volume (z 0..40 mm).
 double VolumeRms(const sim::Rig& rig, const Calibration& cal) {
   std::vector<CameraModel> est;
@@ -77,10 +86,7 @@ double VolumeRms(const sim::Rig& rig, const Calibration& cal) {
 
 TEST(GuiCalibration, ClickEveryPointInEveryPaneThenSolve) {
   const auto dir = testing::TempDir();
-  AppOptions o = Offscreen();
-  o.calibration_scene = true;
-  o.clicks_path = (dir / "clicks.json").string();
-  o.calibration_path = (dir / "calibration.yaml").string();
+  const AppOptions o = CalibrationScene(dir);
   Gui gui;
   AppState app(o);
   app.Seek(0);
@@ -170,10 +176,7 @@ TEST(GuiCalibration, ClickEveryPointInEveryPaneThenSolve) {
 // Solve uses both.
 TEST(GuiCalibration, ASecondPlacementOfTheBox) {
   const auto dir = testing::TempDir();
-  AppOptions o = Offscreen();
-  o.calibration_scene = true;
-  o.clicks_path = (dir / "clicks.json").string();
-  o.calibration_path = (dir / "calibration.yaml").string();
+  const AppOptions o = CalibrationScene(dir);
   Gui gui;
   AppState app(o);
   app.Seek(0);
