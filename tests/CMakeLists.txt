@@ -33,7 +33,7 @@ mt_add_test(calib_test SOURCES engine/calib/tsai_model_test.cc engine/calib/tsai
 mt_add_test(rig_calib_test SOURCES engine/calib/rig_calibration_test.cc engine/calib/tsai_real_data_test.cc DEPS mt_calib mt_sim mt_stereo)
 mt_add_test(mirror_test
   SOURCES engine/mirror/edge_lines_test.cc engine/mirror/reflection_pairs_test.cc engine/mirror/mirror_geometry_test.cc
-          engine/mirror/detector_options_test.cc
+          engine/mirror/detector_options_test.cc engine/mirror/fill_finger_test.cc
           engine/mirror/detector_session_test.cc
   DEPS mt_mirror mt_sim)
 add_executable(detector_bench bench/detector_bench.cc)

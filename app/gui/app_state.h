@@ -43,7 +43,7 @@ struct AppOptions {
 // Which 2D stages the camera panes draw.
 struct StageOverlays {
   bool interest = false, edges = false, regions = false, lines = false, joins = true, pairs = true, windows = true,
-       canny = false, tips = true;
+       canny = false, fills = true, tips = true;
 };
 
 // A ground-truth fingertip as one camera sees it.

@@ -61,6 +61,17 @@ void DrawStages(const AppState& app, int cam, const widgets::ImageView& v, ImDra
                               IM_COL32(255, 255, 255, 200));
           }
     }
+  if (o.fills)  // the finger's own area the tip was taken from, every other pixel
+    for (size_t k = 0; k < st.rois.size() && k < st.roi_fill.size(); ++k) {
+      const cv::Mat& m = st.roi_fill[k];
+      for (int y = 0; y < m.rows; y += 2)
+        for (int x = (y / 2) % 2; x < m.cols; x += 2)
+          if (m.at<uint8_t>(y, x)) {
+            const ImVec2 p = v.ToScreen(ImVec2(static_cast<float>(x + st.rois[k].x), static_cast<float>(y + st.rois[k].y)));
+            dl->AddRectFilled(ImVec2(p.x - 0.5f, p.y - 0.5f), ImVec2(p.x + 0.5f + v.scale * 0.5f, p.y + 0.5f + v.scale * 0.5f),
+                              IM_COL32(255, 140, 0, 150));
+          }
+    }
   if (o.tips)
     for (const auto& d : st.detections) {
       const ImVec2 p = v.ToScreen(I(d.tip_px));

@@ -130,6 +130,66 @@ std::vector<Cup> FindCups(const cv::Mat& edges, int k, double rise) {
 
 }  // namespace
 
+std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::Rect& roi, const EdgeLine& left,
+                               const EdgeLine& right, double y_end, double width_px, double step) {
+  cv::Mat barrier(roi.height + 2, roi.width + 2, CV_8U, cv::Scalar(1));
+  for (int y = 0; y < roi.height; ++y) {
+    const double gy = y + roi.y;
+    const int a = std::max(0, cvCeil(left.X(gy) + 1) - roi.x), b = std::min(roi.width - 1, cvFloor(right.X(gy) - 1) - roi.x);
+    const uint8_t* e = edges.ptr<uint8_t>(y);
+    uint8_t* m = barrier.ptr<uint8_t>(y + 1) + 1;
+    for (int x = a; x <= b; ++x) m[x] = e[x] ? 1 : 0;
+  }
+  const double ys = y_end - 0.6 * width_px;
+  const cv::Point seed(cvRound(0.5 * (left.X(ys) + right.X(ys))) - roi.x, cvRound(ys) - roi.y);
+  if (seed.x < 0 || seed.y < 0 || seed.x >= roi.width || seed.y >= roi.height) return std::nullopt;
+  if (barrier.at<uint8_t>(seed.y + 1, seed.x + 1)) return std::nullopt;
+  cv::Rect box;
+  const int area = cv::floodFill(window, barrier, seed, cv::Scalar(), &box, cv::Scalar::all(step), cv::Scalar::all(step),
+                                 4 | cv::FLOODFILL_MASK_ONLY | (255 << 8));
+  if (area < 0.3 * width_px * width_px || box.y + box.height >= roi.height - 1) return std::nullopt;
+  const int bottom_row = box.y + box.height - 1;
+  double sum_x = 0;
+  int n = 0, across = 0;
+  const uint8_t* last = barrier.ptr<uint8_t>(bottom_row + 1) + 1;
+  const uint8_t* at_seed = barrier.ptr<uint8_t>(seed.y + 1) + 1;
+  for (int x = 0; x < roi.width; ++x) {
+    if (last[x] == 255) sum_x += x, ++n;
+    across += at_seed[x] == 255;
+  }
+  if (n == 0) return std::nullopt;
+  // A rounded end narrows towards its lowest point; a flat one (a background
+  // band the corridor cuts) does not.
+  const int cap_row = std::max(box.y, bottom_row - std::max(1, cvRound(0.1 * width_px)));
+  const uint8_t* cap = barrier.ptr<uint8_t>(cap_row + 1) + 1;
+  int cap_n = 0;
+  for (int x = 0; x < roi.width; ++x) cap_n += cap[x] == 255;
+  Fill fill;
+  fill.cap_fraction = cap_n / std::max(1.0, width_px - 2);
+  fill.bottom = cv::Point2d(sum_x / n + roi.x, bottom_row + 1.0 + roi.y);
+  fill.width_fraction = across / std::max(1.0, width_px - 2);
+  fill.mask = barrier(cv::Rect(1, 1, roi.width, roi.height)) == 255;
+  return fill;
+}
+
+namespace {
+
+// Mean of a low-resolution image over the pixels of a full-resolution mask
+// (placed at `origin`), sampled every `factor` pixels.
+double MeanInside(const cv::Mat& low, const cv::Mat& mask, cv::Point origin, int factor) {
+  double sum = 0;
+  int n = 0;
+  for (int y = 0; y < mask.rows; y += factor) {
+    const uint8_t* m = mask.ptr<uint8_t>(y);
+    const float* l = low.ptr<float>(std::min(low.rows - 1, (y + origin.y) / factor));
+    for (int x = 0; x < mask.cols; x += factor)
+      if (m[x]) sum += l[std::min(low.cols - 1, (x + origin.x) / factor)], ++n;
+  }
+  return n ? sum / n : 0.0;
+}
+
+}  // namespace
+
 cv::Mat DownscaleGrey(const cv::Mat& image, int factor) {
   // Grey first: OpenCV's area resize of 8-bit grey by an integer factor has a
   // vectorised path; of BGR it measured six times slower (detector_bench).
@@ -221,6 +281,7 @@ void CameraDetector::Interest(State& state) {
   cv::Mat grey_f, diff_bg, diff_prev, prev_f;
   grey.convertTo(grey_f, CV_32F);
   cv::absdiff(grey_f, state.background * gain_bg, diff_bg);
+  st.change = diff_bg;
   state.previous.convertTo(prev_f, CV_32F, gain_prev);
   cv::absdiff(grey_f, prev_f, diff_prev);
   cv::Mat moving = diff_prev > options_.frame_diff_grey;
@@ -452,69 +513,20 @@ void CameraDetector::HighRes(const cv::Mat& image) {
       }
     }
     st.roi_canny.push_back(edges);
+    st.roi_fill.emplace_back();
     st.rois.push_back(roi);
 
     double y_end = std::max(left.y1, right.y1);
     double x_l = left.X(y_end), x_r = right.X(y_end);
     double width_px = x_r - x_l;
     if (width_px < 3) continue;
-    // The tip: the cup of the finger's silhouette nearest where its two
-    // edges end (the rounded end lies about a quarter width below that).
-    const cv::Point2d expect(0.5 * (x_l + x_r), y_end + 0.25 * width_px);
-    std::optional<cv::Point2d> cup_tip;
-    {
-      double best = 1e9;
-      const int k = std::clamp(cvRound(0.4 * width_px), 4, 16);
-      const double rise = std::max(1.5, 0.08 * width_px);
-      for (const Cup& cup : FindCups(edges, k, rise)) {
-        const cv::Point2d p = cup.p + cv::Point2d(roi.x, roi.y);
-        const double dx = std::abs(p.x - expect.x), dy = p.y - expect.y;
-        if (dx > 0.75 * width_px || dy < -0.75 * width_px || dy > 1.25 * width_px) continue;
-        if (cup.spread > 2.0 * width_px) continue;  // a wide dip of the background, not a fingertip
-        const double cost = std::hypot(dx, dy);
-        if (cost < best) best = cost, cup_tip = p;
-      }
-    }
-    if (!cup_tip && finger.from_cup) continue;  // its only evidence is the rounded end
-    int y_from = cvFloor(std::min(left.y1, right.y1) - 0.25 * width_px) - roi.y;
-    int y_to = roi.height - 1;
-    y_from = std::clamp(y_from, 0, edges.rows - 1);
-    // Lowest point of the finger's silhouette: per column between the two
-    // edges, the first edge pixel below the finger body, refined to sub-pixel
-    // on |dI/dy|.
-    std::vector<cv::Point2d> bottom;
-    int c0 = cvCeil(x_l + 1) - roi.x, c1 = cvFloor(x_r - 1) - roi.x;
-    int columns = 0;
-    for (int c = std::max(0, c0); c <= std::min(edges.cols - 1, c1); ++c) {
-      ++columns;
-      for (int r = y_from; r <= y_to; ++r) {
-        if (!edges.at<uint8_t>(r, c)) continue;
-        double v = r;
-        if (r > 0 && r + 1 < dy.rows) {
-          double g0 = std::abs(dy.at<int16_t>(r - 1, c)), g1 = std::abs(dy.at<int16_t>(r, c)),
-                 g2 = std::abs(dy.at<int16_t>(r + 1, c));
-          double den = g0 - 2 * g1 + g2;
-          if (den < 0) v = r + std::clamp(0.5 * (g0 - g2) / den, -0.5, 0.5);
-        }
-        bottom.push_back({c + roi.x + 0.0, v + roi.y});
-        break;
-      }
-    }
-    if (bottom.size() < 3 && !cup_tip) continue;
-    cv::Point2d tip;
-    if (cup_tip) {
-      tip = *cup_tip;
-    } else {
-      // The lowest silhouette point, refined by a parabola through the
-      // columns around it.
-      const cv::Point2d lowest = *std::max_element(
-          bottom.begin(), bottom.end(), [](const cv::Point2d& a, const cv::Point2d& b) { return a.y < b.y; });
-      const double half = std::max(2.0, width_px * 0.25);
-      const auto fitted = ParabolaBottom(bottom, lowest, half);
-      // With one edge only, the rounded end is the evidence the finger is there.
-      if (finger.single_edge && (!fitted || std::abs(fitted->x - lowest.x) >= half)) continue;
-      tip = fitted.value_or(lowest);
-    }
+    // The tip: the lowest point of the finger's own area (FillFinger), if
+    // that area ends in a rounded end and is not the scene behind.
+    std::optional<Fill> fill = FillFinger(image(roi), edges, roi, left, right, y_end, width_px, options_.fill_step_grey);
+    if (fill) st.roi_fill.back() = fill->mask;
+    if (!fill || fill->cap_fraction > options_.max_cap_fraction) continue;
+    if (!st.change.empty() && MeanInside(st.change, fill->mask, roi.tl(), factor_) < options_.min_change_grey) continue;
+    cv::Point2d tip = fill->bottom;
     // The tip point closest to the glass lies r (1 - cos(depression)) above
     // the silhouette's lowest point (the finger's rounded end seen from above).
     if (geometry) {
@@ -528,10 +540,11 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     double m = 0.5 * (left.m + right.m);
     d.yaw_deg = std::atan2(1.0, m) * 180.0 / CV_PI;
     d.width_px = width_px;
-    double found = columns > 0 ? static_cast<double>(bottom.size()) / columns : 0.0;
     const double pair_cost = finger.from_cup ? 1.0
                                              : st.low_pairs[finger.left_pair].cost + st.low_pairs[finger.right_pair].cost;
-    d.score = std::clamp(1.0 - 0.2 * pair_cost - 0.4 * (1.0 - found) - (finger.single_edge ? 0.2 : 0.0), 0.0, 1.0);
+    // A finger fills the corridor between its edges.
+    const double filled = std::min(1.0, fill->width_fraction);
+    d.score = std::clamp(1.0 - 0.2 * pair_cost - 0.4 * (1.0 - filled) - (finger.single_edge ? 0.2 : 0.0), 0.0, 1.0);
     d.left_pair = finger.left_pair;
     d.right_pair = finger.right_pair;
     if (d.score < options_.min_score) continue;

@@ -6,11 +6,13 @@
 // resolution, only inside windows around those pairs: Canny with
 // non-maximum suppression, lines again (horizontal ones dropped),
 // finger/reflection pairs, then each finger's two edges give the fingertip
-// (the rounded lower end of its Canny outline nearest where the edges end;
-// failing that, the lowest silhouette point between them; corrected to the
-// tip point closest to the glass) and its pointing direction. Fingers whose
-// sides the pairing missed get windows from the rounded lower ends of the
-// low-resolution Canny curves, where they are a fingertip's width.
+// and its pointing direction. The tip is the lowest point of the finger's
+// own area, grown from between its edges within the corridor they bound and
+// stopped by Canny edges; it counts when that area ends in a rounded end and
+// differs from the background (corrected to the tip point closest to the
+// glass). Fingers whose sides the pairing missed get windows from the rounded
+// lower ends of the low-resolution Canny curves, where they are a
+// fingertip's width.
 //
 // Stateful: the background model and last frame's tips carry over between
 // frames of one camera. Every stage's output stays readable for overlays.
@@ -54,6 +56,7 @@ struct DetectorStages {
   int factor = 4;
   cv::Mat low_grey;                      // CV_8U, low resolution
   cv::Mat interest;                      // CV_8U 0/255, low resolution
+  cv::Mat change;                        // CV_32F, low resolution: |grey - background| (exposure matched)
   cv::Mat low_edges;                     // CV_8S -1/0/+1, low resolution
   std::vector<EdgeChain> low_regions;    // low-resolution coordinates
   std::vector<EdgeLine> low_lines;       // before joining, low-resolution coordinates
@@ -62,12 +65,33 @@ struct DetectorStages {
   std::vector<LowResFinger> low_fingers;
   std::vector<cv::Rect> rois;            // full-resolution windows, one per low-resolution finger
   std::vector<cv::Mat> roi_canny;        // CV_8U per window
+  std::vector<cv::Mat> roi_fill;         // CV_8U per window: the finger's own area (empty: none grown)
   std::vector<EdgeLine> high_lines;      // full-resolution coordinates
   std::vector<Detection> detections;
   std::array<double, static_cast<int>(Stage::kCount)> stage_ms{};
   double total_ms = 0;
   bool first_frame = false;              // no background yet: the whole image was of interest
 };
+
+// The finger's own area, the high-resolution tip finder: grown from a point
+// between its two edges (0.6 widths above where they end) to 4-neighbours
+// within `step` per channel, kept inside the corridor the edges bound
+// (extended along them) and stopped by the window's Canny edges. A finger is
+// one surface in front of whatever lies behind it, so its area crosses the
+// background edges it hides and ends at its rounded end, against the
+// background or the dimmer reflection where it touches the glass.
+// window: the image inside roi (grey or BGR); edges: its Canny map; lines and
+// y_end in full-resolution pixels. nullopt when the seed lies on an edge or
+// outside the window, the area is smaller than 0.3 width^2, or it runs out of
+// the window's lower border (no end seen).
+struct Fill {
+  cv::Point2d bottom;         // full resolution: mean column of the lowest row, that row's lower border
+  double width_fraction = 0;  // of the corridor's width, at the seed row
+  double cap_fraction = 0;    // of the corridor's width, a tenth of the width above the lowest row (round end: small)
+  cv::Mat mask;               // CV_8U, window size, 255 inside
+};
+std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::Rect& roi, const EdgeLine& left,
+                               const EdgeLine& right, double y_end, double width_px, double step);
 
 class CameraDetector {
  public:

@@ -38,6 +38,9 @@ struct DetectorOptions {
   double canny_low_grey = 6;           // Canny hysteresis thresholds (Sobel 3x3 magnitude / 4)
   double canny_high_grey = 14;
   double max_slope_deg = 50;           // lines further than this from the mirror direction are dropped
+  double fill_step_grey = 6;           // the finger's own area grows from inside it to neighbours this close in colour
+  double max_cap_fraction = 0.85;      // a tenth of its width above its lowest point a rounded end spans at most this of the finger
+  double min_change_grey = 5;          // the finger's area differs on average this much from the background
   double min_finger_width_mm = 8;      // a finger's width between its two edges
   double max_finger_width_mm = 26;
   double min_score = 0.35;             // detections below this confidence are dropped

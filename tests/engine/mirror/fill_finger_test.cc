@@ -1,0 +1,84 @@
+// The high-resolution tip finder on constructed windows: a finger drawn as a
+// capsule over a background with a band across it.
+#include "engine/mirror/detector.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+namespace mt::mirror {
+namespace {
+
+EdgeLine Vertical(double x, double y0, double y1) {
+  EdgeLine l;
+  l.b = x;
+  l.y0 = y0;
+  l.y1 = y1;
+  return l;
+}
+
+struct Window {
+  cv::Mat image{120, 100, CV_8UC3, cv::Scalar(70, 80, 90)};
+  cv::Mat edges;
+  void Finish() {
+    cv::Mat grey;
+    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+    cv::Canny(grey, edges, 24, 56, 3, true);
+  }
+};
+
+// A vertical finger of radius 12 px, axis x = 50, its rounded end's lowest
+// point at y = 90, in front of a brighter horizontal band (rows 40-55).
+Window FingerOverBand() {
+  Window w;
+  cv::rectangle(w.image, cv::Point(0, 40), cv::Point(99, 55), cv::Scalar(150, 170, 190), cv::FILLED);
+  cv::rectangle(w.image, cv::Point(38, 0), cv::Point(62, 78), cv::Scalar(60, 70, 160), cv::FILLED);
+  cv::circle(w.image, cv::Point(50, 78), 12, cv::Scalar(60, 70, 160), cv::FILLED, cv::LINE_8);
+  w.Finish();
+  return w;
+}
+
+TEST(FillFinger, CrossesTheBandItHidesAndEndsAtTheRoundedEnd) {
+  Window w = FingerOverBand();
+  // The low-resolution edges end near the band (where their contrast
+  // changed); the area grows on down to the true end.
+  auto fill = FillFinger(w.image, w.edges, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25,
+                         6);
+  ASSERT_TRUE(fill);
+  EXPECT_NEAR(fill->bottom.x, 50, 1.0);
+  EXPECT_NEAR(fill->bottom.y, 91, 1.0);  // the lower border of row 90
+  EXPECT_GT(fill->width_fraction, 0.8);
+  EXPECT_LT(fill->cap_fraction, 0.6);    // round: narrow just above its lowest point
+}
+
+TEST(FillFinger, AFlatEndedBandIsNotARoundedEnd) {
+  // A corridor over a band whose lower border is straight: the area ends flat.
+  Window w;
+  cv::rectangle(w.image, cv::Point(0, 30), cv::Point(99, 70), cv::Scalar(150, 120, 90), cv::FILLED);
+  w.Finish();
+  auto fill = FillFinger(w.image, w.edges, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25,
+                         6);
+  ASSERT_TRUE(fill);
+  EXPECT_NEAR(fill->bottom.y, 71, 1.0);
+  EXPECT_GT(fill->cap_fraction, 0.85);  // the detector's default max_cap_fraction
+}
+
+TEST(FillFinger, NoEndInsideTheWindowIsNoTip) {
+  // The finger runs out of the window's lower border: its end is not seen.
+  Window w;
+  cv::rectangle(w.image, cv::Point(38, 0), cv::Point(62, 119), cv::Scalar(60, 70, 160), cv::FILLED);
+  w.Finish();
+  EXPECT_FALSE(FillFinger(w.image, w.edges, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60,
+                          25, 6));
+}
+
+TEST(FillFinger, WindowOffsetIsFullResolution) {
+  Window w = FingerOverBand();
+  const cv::Rect roi(200, 300, 100, 120);  // the same window placed elsewhere in the image
+  auto fill = FillFinger(w.image, w.edges, roi, Vertical(237.5, 300, 360), Vertical(262.5, 300, 360), 360, 25, 6);
+  ASSERT_TRUE(fill);
+  EXPECT_NEAR(fill->bottom.x, 250, 1.0);
+  EXPECT_NEAR(fill->bottom.y, 391, 1.0);
+}
+
+}  // namespace
+}  // namespace mt::mirror
