@@ -148,6 +148,51 @@ std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::R
   const int area = cv::floodFill(window, barrier, seed, cv::Scalar(), &box, cv::Scalar::all(step), cv::Scalar::all(step),
                                  4 | cv::FLOODFILL_MASK_ONLY | (255 << 8));
   if (area < 0.3 * width_px * width_px || box.y + box.height >= roi.height - 1) return std::nullopt;
+  // The rounded end is often shaded apart from the body (it turns away from
+  // the light), and Canny marks that across the finger. Grow on past such an
+  // edge when what lies below it is small, ends inside the window and is of
+  // the body's colour (chromaticity; the shading only darkens it). The gap to
+  // the reflection is the background's colour; the reflection is long.
+  const cv::Rect inner(1, 1, roi.width, roi.height);
+  for (int pass = 0; pass < 2; ++pass) {
+    const int row = box.y + box.height - 1;
+    const uint8_t* last_row = barrier.ptr<uint8_t>(row + 1) + 1;
+    double cx = 0;
+    int cn = 0;
+    for (int x = 0; x < roi.width; ++x)
+      if (last_row[x] == 255) cx += x, ++cn;
+    if (cn == 0) break;
+    const int col = cvRound(cx / cn);
+    cv::Point next(-1, -1);
+    for (int y = row + 1; y <= std::min(roi.height - 1, row + 4); ++y) {
+      const uint8_t v = barrier.at<uint8_t>(y + 1, col + 1);
+      if (v == 0) {
+        next = cv::Point(col, y);
+        break;
+      }
+      if (v != 1) break;  // not an edge pixel: a wall, or an earlier try
+    }
+    if (next.x < 0) break;
+    cv::Rect more;
+    const int more_area = cv::floodFill(window, barrier, next, cv::Scalar(), &more, cv::Scalar::all(step),
+                                        cv::Scalar::all(step), 4 | cv::FLOODFILL_MASK_ONLY | (128 << 8));
+    bool same = more.y + more.height < roi.height - 1 && more.height <= 1.2 * width_px &&
+                more_area <= 1.5 * width_px * width_px;
+    if (same) {
+      const cv::Mat inside = barrier(inner);
+      const cv::Scalar body = cv::mean(window, inside == 255), end = cv::mean(window, inside == 128);
+      const double sb = body[0] + body[1] + body[2] + 1e-9, se = end[0] + end[1] + end[2] + 1e-9;
+      const double ratio = se / sb;
+      double chroma = 0;
+      if (window.channels() == 3)
+        for (int c = 0; c < 3; ++c) chroma = std::max(chroma, std::abs(body[c] / sb - end[c] / se));
+      same = chroma < 0.04 && ratio > 0.35 && ratio < 1.5;
+    }
+    cv::Mat inside = barrier(inner);
+    inside.setTo(same ? 255 : 2, inside == 128);  // a rejected try stays a barrier
+    if (!same) break;
+    box |= more;
+  }
   const int bottom_row = box.y + box.height - 1;
   double sum_x = 0;
   int n = 0, across = 0;
@@ -166,7 +211,7 @@ std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::R
   for (int x = 0; x < roi.width; ++x) cap_n += cap[x] == 255;
   Fill fill;
   fill.cap_fraction = cap_n / std::max(1.0, width_px - 2);
-  fill.bottom = cv::Point2d(sum_x / n + roi.x, bottom_row + 1.0 + roi.y);
+  fill.bottom = cv::Point2d(sum_x / n + roi.x, bottom_row + 0.5 + roi.y);
   fill.width_fraction = across / std::max(1.0, width_px - 2);
   fill.mask = barrier(cv::Rect(1, 1, roi.width, roi.height)) == 255;
   return fill;
@@ -353,7 +398,7 @@ void CameraDetector::LowResLines() {
     int a, b;
     double cost;
   };
-  std::vector<Candidate> candidates;
+  std::vector<Candidate> candidates, unreflected;
   const MirrorGeometry* geometry = geometry_ ? &*geometry_ : nullptr;
   const int np = static_cast<int>(st.low_pairs.size());
   for (int i = 0; i < np; ++i) {
@@ -406,6 +451,55 @@ void CameraDetector::LowResLines() {
     }
     finger.width_px = finger.right.X(y_end) - finger.left.X(y_end);
     add_window(finger, std::max(pa.reflection_end_px.y, pb.reflection_end_px.y));
+  }
+  // Fingers whose reflection the pairing missed (the reflection's edges too
+  // dim at low resolution, or cut by the interest mask): two unpaired edges
+  // a finger's width apart, leaning alike, ending at about the same row,
+  // their lower end over the display. The high-resolution pass decides.
+  if (geometry && options_.unreflected_windows > 0.5) {
+    const int nl = static_cast<int>(st.low_joined.size());
+    std::vector<char> in_pair(nl, 0);
+    for (const auto& p : st.low_pairs) in_pair[p.finger] = in_pair[p.reflection] = 1;
+    const double o = (f - 1) * 0.5;
+    const double min_len = options_.min_edge_length_px;
+    for (int i = 0; i < nl; ++i) {
+      const EdgeLine& la = st.low_joined[i];
+      if (in_pair[i] || (la.y1 - la.y0) * f < min_len) continue;
+      for (int j = i + 1; j < nl; ++j) {
+        const EdgeLine& lb = st.low_joined[j];
+        if (in_pair[j] || (lb.y1 - lb.y0) * f < min_len) continue;
+        const double angle = std::abs(la.AngleDeg() - lb.AngleDeg());
+        if (angle > 2 * options_.pair_angle_deg) continue;
+        const double y = std::max(la.y1, lb.y1);
+        const double width_px = std::abs(la.X(y) - lb.X(y)) * f;
+        if (width_px < 4 || std::abs(la.y1 - lb.y1) * f > 0.75 * width_px + 2 * f) continue;
+        const cv::Point2d end(0.5 * (la.X(y) + lb.X(y)) * f + o, y * f + o);
+        // The edges often fade a little above the tip (where the background
+        // behind matches the finger): look for the glass a width lower.
+        const auto g = geometry->GlassPoint(end + cv::Point2d(0, width_px));
+        if (!g || !geometry->display().Contains(g->x, g->y, options_.display_margin_mm)) continue;
+        const double md = geometry->MirrorDirectionDegFast(end);
+        if (std::abs(0.5 * (la.AngleDeg() + lb.AngleDeg()) - md) > options_.max_slope_deg) continue;
+        const double width_mm = width_px / std::max(1e-9, geometry->PxPerMm(*g));
+        if (width_mm < options_.min_finger_width_mm || width_mm > options_.max_finger_width_mm) continue;
+        const double mid = 0.5 * (options_.min_finger_width_mm + options_.max_finger_width_mm);
+        unreflected.push_back({i, j, angle / (2 * options_.pair_angle_deg) + std::abs(width_mm - mid) / mid});
+      }
+    }
+    std::sort(unreflected.begin(), unreflected.end(), [](const auto& a, const auto& b) { return a.cost < b.cost; });
+    std::vector<char> line_used(nl, 0);
+    for (const auto& c : unreflected) {
+      if (line_used[c.a] || line_used[c.b]) continue;
+      line_used[c.a] = line_used[c.b] = 1;
+      LowResFinger finger;
+      finger.left = Scaled(st.low_joined[c.a], f);
+      finger.right = Scaled(st.low_joined[c.b], f);
+      const double y_end = std::max(finger.left.y1, finger.right.y1);
+      if (finger.left.X(y_end) > finger.right.X(y_end)) std::swap(finger.left, finger.right);
+      finger.width_px = finger.right.X(y_end) - finger.left.X(y_end);
+      finger.unreflected = true;
+      add_window(finger, y_end + 1.5 * finger.width_px);
+    }
   }
   // A finger whose other edge is lost against the background: one paired
   // edge, the finger of typical width on either side of it; the
@@ -514,6 +608,8 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     }
     st.roi_canny.push_back(edges);
     st.roi_fill.emplace_back();
+    st.roi_outcome.push_back(WindowOutcome::kTooNarrow);
+    st.roi_bottom.emplace_back(-1, -1);
     st.rois.push_back(roi);
 
     double y_end = std::max(left.y1, right.y1);
@@ -523,9 +619,16 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     // The tip: the lowest point of the finger's own area (FillFinger), if
     // that area ends in a rounded end and is not the scene behind.
     std::optional<Fill> fill = FillFinger(image(roi), edges, roi, left, right, y_end, width_px, options_.fill_step_grey);
-    if (fill) st.roi_fill.back() = fill->mask;
-    if (!fill || fill->cap_fraction > options_.max_cap_fraction) continue;
+    WindowOutcome& outcome = st.roi_outcome.back();
+    outcome = WindowOutcome::kNoArea;
+    if (!fill) continue;
+    st.roi_fill.back() = fill->mask;
+    st.roi_bottom.back() = fill->bottom;
+    outcome = WindowOutcome::kFlatEnd;
+    if (fill->cap_fraction > options_.max_cap_fraction) continue;
+    outcome = WindowOutcome::kBackground;
     if (!st.change.empty() && MeanInside(st.change, fill->mask, roi.tl(), factor_) < options_.min_change_grey) continue;
+    outcome = WindowOutcome::kLowScore;
     cv::Point2d tip = fill->bottom;
     // The tip point closest to the glass lies r (1 - cos(depression)) above
     // the silhouette's lowest point (the finger's rounded end seen from above).
@@ -540,7 +643,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     double m = 0.5 * (left.m + right.m);
     d.yaw_deg = std::atan2(1.0, m) * 180.0 / CV_PI;
     d.width_px = width_px;
-    const double pair_cost = finger.from_cup ? 1.0
+    const double pair_cost = finger.from_cup || finger.unreflected ? 1.0
                                              : st.low_pairs[finger.left_pair].cost + st.low_pairs[finger.right_pair].cost;
     // A finger fills the corridor between its edges.
     const double filled = std::min(1.0, fill->width_fraction);
@@ -548,6 +651,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     d.left_pair = finger.left_pair;
     d.right_pair = finger.right_pair;
     if (d.score < options_.min_score) continue;
+    outcome = WindowOutcome::kTip;
     st.detections.push_back(d);
   }
   // One detection per fingertip: windows overlap (and a single edge is tried

@@ -49,8 +49,13 @@ struct LowResFinger {
   double width_px = 0;
   bool single_edge = false;              // the other edge is a guess of typical width
   bool from_cup = false;                 // no paired edges: a rounded lower end of a low-resolution curve
+  bool unreflected = false;              // two edges a finger's width apart whose reflections were not found
   cv::Rect roi;                          // its high-resolution window
 };
+
+// What became of one high-resolution window (why it gave no tip).
+enum class WindowOutcome { kTooNarrow, kNoArea, kFlatEnd, kBackground, kLowScore, kTip, kCount };
+inline constexpr const char* kWindowOutcomeNames[] = {"too narrow", "no area", "flat end", "background", "low score", "tip"};
 
 struct DetectorStages {
   int factor = 4;
@@ -66,6 +71,8 @@ struct DetectorStages {
   std::vector<cv::Rect> rois;            // full-resolution windows, one per low-resolution finger
   std::vector<cv::Mat> roi_canny;        // CV_8U per window
   std::vector<cv::Mat> roi_fill;         // CV_8U per window: the finger's own area (empty: none grown)
+  std::vector<WindowOutcome> roi_outcome;  // per window
+  std::vector<cv::Point2d> roi_bottom;   // per window: the area's lowest point (-1, -1: none)
   std::vector<EdgeLine> high_lines;      // full-resolution coordinates
   std::vector<Detection> detections;
   std::array<double, static_cast<int>(Stage::kCount)> stage_ms{};

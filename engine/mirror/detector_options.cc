@@ -22,6 +22,7 @@ const DetectorOptionInfo kTable[] = {
     {"pair_dx_px", "px", "Nearest end points of an edge and its reflection lie this close across the mirror line", &O::pair_dx_px, 0, 80},
     {"max_hover_mm", "mm", "Highest fingertip above the glass that is tracked", &O::max_hover_mm, 1, 200},
     {"display_margin_mm", "mm", "A finger's foot on the glass may lie this far outside the display", &O::display_margin_mm, 0, 200},
+    {"unreflected_windows", "0/1", "1: two edges a finger's width apart, over the display, get a window even when their reflections were not found (dim glass)", &O::unreflected_windows, 0, 1},
     {"curve_end_windows", "0/1", "1: fingers whose sides were not paired get a window at each rounded lower end of a low-resolution Canny curve that is a fingertip's width", &O::curve_end_windows, 0, 1},
     {"roi_pad_px", "px", "High-resolution window margin around each low-resolution pair", &O::roi_pad_px, 0, 200},
     {"canny_low_grey", "grey", "Canny lower hysteresis threshold", &O::canny_low_grey, 1, 255},
