@@ -130,8 +130,8 @@ std::vector<Cup> FindCups(const cv::Mat& edges, int k, double rise) {
 
 }  // namespace
 
-std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::Rect& roi, const EdgeLine& left,
-                               const EdgeLine& right, double y_end, double width_px, double step) {
+std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
+                               const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step) {
   cv::Mat barrier(roi.height + 2, roi.width + 2, CV_8U, cv::Scalar(1));
   for (int y = 0; y < roi.height; ++y) {
     const double gy = y + roi.y;
@@ -211,7 +211,24 @@ std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::R
   for (int x = 0; x < roi.width; ++x) cap_n += cap[x] == 255;
   Fill fill;
   fill.cap_fraction = cap_n / std::max(1.0, width_px - 2);
-  fill.bottom = cv::Point2d(sum_x / n + roi.x, bottom_row + 0.5 + roi.y);
+  // Sub-pixel: the step in brightness below the lowest row is where |dI/dy|
+  // peaks (Canny keeps one of the two pixels either side of a step).
+  double y_step = bottom_row + 1.0;
+  const int col = std::clamp(cvRound(sum_x / n), 0, roi.width - 1);
+  if (!dy.empty()) {
+    int best = -1;
+    double g_best = 0;
+    for (int y = bottom_row; y <= std::min(roi.height - 1, bottom_row + 3); ++y) {
+      const double g = std::abs(dy.at<int16_t>(y, col));
+      if (g > g_best) g_best = g, best = y;
+    }
+    if (best > 0 && best + 1 < roi.height) {
+      const double g0 = std::abs(dy.at<int16_t>(best - 1, col)), g2 = std::abs(dy.at<int16_t>(best + 1, col));
+      const double den = g0 - 2 * g_best + g2;
+      y_step = best + (den < 0 ? std::clamp(0.5 * (g0 - g2) / den, -0.5, 0.5) : 0.0);
+    }
+  }
+  fill.bottom = cv::Point2d(sum_x / n + roi.x, y_step + roi.y);
   fill.width_fraction = across / std::max(1.0, width_px - 2);
   fill.mask = barrier(cv::Rect(1, 1, roi.width, roi.height)) == 255;
   return fill;
@@ -618,7 +635,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     if (width_px < 3) continue;
     // The tip: the lowest point of the finger's own area (FillFinger), if
     // that area ends in a rounded end and is not the scene behind.
-    std::optional<Fill> fill = FillFinger(image(roi), edges, roi, left, right, y_end, width_px, options_.fill_step_grey);
+    std::optional<Fill> fill = FillFinger(image(roi), edges, dy, roi, left, right, y_end, width_px, options_.fill_step_grey);
     WindowOutcome& outcome = st.roi_outcome.back();
     outcome = WindowOutcome::kNoArea;
     if (!fill) continue;

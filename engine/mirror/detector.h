@@ -87,18 +87,19 @@ struct DetectorStages {
 // one surface in front of whatever lies behind it, so its area crosses the
 // background edges it hides and ends at its rounded end, against the
 // background or the dimmer reflection where it touches the glass.
-// window: the image inside roi (grey or BGR); edges: its Canny map; lines and
-// y_end in full-resolution pixels. nullopt when the seed lies on an edge or
+// window: the image inside roi (grey or BGR); edges: its Canny map; dy: its
+// vertical Sobel (CV_16S; empty: no sub-pixel step); lines and y_end in
+// full-resolution pixels. nullopt when the seed lies on an edge or
 // outside the window, the area is smaller than 0.3 width^2, or it runs out of
 // the window's lower border (no end seen).
 struct Fill {
-  cv::Point2d bottom;         // full resolution: mean column of the lowest row, that row's lower border
+  cv::Point2d bottom;         // full resolution: mean column of the lowest row; the brightness step below it (sub-pixel)
   double width_fraction = 0;  // of the corridor's width, at the seed row
   double cap_fraction = 0;    // of the corridor's width, a tenth of the width above the lowest row (round end: small)
   cv::Mat mask;               // CV_8U, window size, 255 inside
 };
-std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::Rect& roi, const EdgeLine& left,
-                               const EdgeLine& right, double y_end, double width_px, double step);
+std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
+                               const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step);
 
 class CameraDetector {
  public:

@@ -18,11 +18,12 @@ EdgeLine Vertical(double x, double y0, double y1) {
 
 struct Window {
   cv::Mat image{120, 100, CV_8UC3, cv::Scalar(70, 80, 90)};
-  cv::Mat edges;
+  cv::Mat edges, dy;
   void Finish() {
     cv::Mat grey;
     cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
     cv::Canny(grey, edges, 24, 56, 3, true);
+    cv::Sobel(grey, dy, CV_16S, 0, 1, 3);
   }
 };
 
@@ -41,11 +42,11 @@ TEST(FillFinger, CrossesTheBandItHidesAndEndsAtTheRoundedEnd) {
   Window w = FingerOverBand();
   // The low-resolution edges end near the band (where their contrast
   // changed); the area grows on down to the true end.
-  auto fill = FillFinger(w.image, w.edges, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25,
+  auto fill = FillFinger(w.image, w.edges, w.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25,
                          6);
   ASSERT_TRUE(fill);
   EXPECT_NEAR(fill->bottom.x, 50, 1.0);
-  EXPECT_NEAR(fill->bottom.y, 91, 1.0);  // the lower border of row 90
+  EXPECT_NEAR(fill->bottom.y, 90.5, 0.5);  // between row 90 (finger) and 91 (background)
   EXPECT_GT(fill->width_fraction, 0.8);
   EXPECT_LT(fill->cap_fraction, 0.6);    // round: narrow just above its lowest point
 }
@@ -55,10 +56,10 @@ TEST(FillFinger, AFlatEndedBandIsNotARoundedEnd) {
   Window w;
   cv::rectangle(w.image, cv::Point(0, 30), cv::Point(99, 70), cv::Scalar(150, 120, 90), cv::FILLED);
   w.Finish();
-  auto fill = FillFinger(w.image, w.edges, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25,
+  auto fill = FillFinger(w.image, w.edges, w.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25,
                          6);
   ASSERT_TRUE(fill);
-  EXPECT_NEAR(fill->bottom.y, 71, 1.0);
+  EXPECT_NEAR(fill->bottom.y, 70.5, 0.5);
   EXPECT_GT(fill->cap_fraction, 0.85);  // the detector's default max_cap_fraction
 }
 
@@ -67,17 +68,17 @@ TEST(FillFinger, NoEndInsideTheWindowIsNoTip) {
   Window w;
   cv::rectangle(w.image, cv::Point(38, 0), cv::Point(62, 119), cv::Scalar(60, 70, 160), cv::FILLED);
   w.Finish();
-  EXPECT_FALSE(FillFinger(w.image, w.edges, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60,
+  EXPECT_FALSE(FillFinger(w.image, w.edges, w.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60,
                           25, 6));
 }
 
 TEST(FillFinger, WindowOffsetIsFullResolution) {
   Window w = FingerOverBand();
   const cv::Rect roi(200, 300, 100, 120);  // the same window placed elsewhere in the image
-  auto fill = FillFinger(w.image, w.edges, roi, Vertical(237.5, 300, 360), Vertical(262.5, 300, 360), 360, 25, 6);
+  auto fill = FillFinger(w.image, w.edges, w.dy, roi, Vertical(237.5, 300, 360), Vertical(262.5, 300, 360), 360, 25, 6);
   ASSERT_TRUE(fill);
   EXPECT_NEAR(fill->bottom.x, 250, 1.0);
-  EXPECT_NEAR(fill->bottom.y, 391, 1.0);
+  EXPECT_NEAR(fill->bottom.y, 390.5, 0.5);
 }
 
 }  // namespace
