@@ -193,6 +193,31 @@ std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::M
     if (!same) break;
     box |= more;
   }
+  // A finger touching the glass meets its reflection at the tip, and the
+  // area may have run on into the reflection: the two rounded ends make a
+  // waist. Cut at the first waist below the seed (narrow, and widening again
+  // soon below it); the tip is there.
+  bool waist = false;
+  {
+    const cv::Mat inside = barrier(inner);
+    std::vector<int> widths(roi.height, 0);
+    for (int y = box.y; y < box.y + box.height; ++y) {
+      const uint8_t* m = inside.ptr<uint8_t>(y);
+      for (int x = box.x; x < box.x + box.width; ++x) widths[y] += m[x] == 255;
+    }
+    const int from = std::max(box.y, seed.y + cvRound(0.3 * width_px)), to = box.y + box.height - 1;
+    const int reach = std::max(3, cvRound(width_px));
+    for (int y = from + 1; y < to && !waist; ++y) {
+      const int w = widths[y];
+      if (w == 0 || w > 0.35 * width_px || w > widths[y - 1] || w > widths[y + 1]) continue;
+      int wider = 0;
+      for (int k = y + 1; k <= std::min(to, y + reach); ++k) wider = std::max(wider, widths[k]);
+      if (wider < 0.6 * width_px) continue;
+      inside.rowRange(y + 1, roi.height).setTo(0, inside.rowRange(y + 1, roi.height) == 255);
+      box.height = y - box.y + 1;
+      waist = true;
+    }
+  }
   const int bottom_row = box.y + box.height - 1;
   double sum_x = 0;
   int n = 0, across = 0;
@@ -213,9 +238,9 @@ std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::M
   fill.cap_fraction = cap_n / std::max(1.0, width_px - 2);
   // Sub-pixel: the step in brightness below the lowest row is where |dI/dy|
   // peaks (Canny keeps one of the two pixels either side of a step).
-  double y_step = bottom_row + 1.0;
+  double y_step = bottom_row + (waist ? 0.5 : 1.0);
   const int col = std::clamp(cvRound(sum_x / n), 0, roi.width - 1);
-  if (!dy.empty()) {
+  if (!dy.empty() && !waist) {
     int best = -1;
     double g_best = 0;
     for (int y = bottom_row; y <= std::min(roi.height - 1, bottom_row + 3); ++y) {
