@@ -668,6 +668,10 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     st.roi_bottom.back() = fill->bottom;
     outcome = WindowOutcome::kFlatEnd;
     if (fill->cap_fraction > options_.max_cap_fraction) continue;
+    // A rounded end's lowest point lies between the edges; a corner where
+    // one edge meets a background band lies on that edge.
+    const double inset = std::min(fill->bottom.x - left.X(fill->bottom.y), right.X(fill->bottom.y) - fill->bottom.x);
+    if (inset < options_.min_tip_inset_fraction * width_px) continue;
     outcome = WindowOutcome::kBackground;
     if (!st.change.empty() && MeanInside(st.change, fill->mask, roi.tl(), factor_) < options_.min_change_grey) continue;
     outcome = WindowOutcome::kLowScore;

@@ -41,6 +41,7 @@ struct DetectorOptions {
   double max_slope_deg = 50;           // lines further than this from the mirror direction are dropped
   double fill_step_grey = 6;           // the finger's own area grows from inside it to neighbours this close in colour
   double max_cap_fraction = 0.85;      // a tenth of its width above its lowest point a rounded end spans at most this of the finger
+  double min_tip_inset_fraction = 0.1; // the tip lies at least this fraction of the finger's width inside its edges
   double min_change_grey = 5;          // the finger's area differs on average this much from the background
   double min_finger_width_mm = 8;      // a finger's width between its two edges
   double max_finger_width_mm = 26;
