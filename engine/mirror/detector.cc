@@ -261,6 +261,19 @@ std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::M
 
 namespace {
 
+// Median of |v| over a CV_16S image (every other pixel).
+double MedianAbs(const cv::Mat& m) {
+  std::vector<int16_t> v;
+  v.reserve(m.total() / 4 + 1);
+  for (int y = 0; y < m.rows; y += 2) {
+    const int16_t* p = m.ptr<int16_t>(y);
+    for (int x = 0; x < m.cols; x += 2) v.push_back(static_cast<int16_t>(std::abs(p[x])));
+  }
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
 // Mean of a low-resolution image over the pixels of a full-resolution mask
 // (placed at `origin`), sampled every `factor` pixels.
 double MeanInside(const cv::Mat& low, const cv::Mat& mask, cv::Point origin, int factor) {
@@ -612,13 +625,25 @@ void CameraDetector::HighRes(const cv::Mat& image) {
 
   for (const LowResFinger& finger : st.low_fingers) {
     const cv::Rect& roi = finger.roi;
-    cv::Mat grey, dx, dy, edges;
-    if (image.channels() == 3)
-      cv::cvtColor(image(roi), grey, cv::COLOR_BGR2GRAY);
-    else
-      grey = image(roi);
-    cv::Sobel(grey, dx, CV_16S, 1, 0, 3);
-    cv::Sobel(grey, dy, CV_16S, 0, 1, 3);
+    cv::Mat grey, dx, dy, edges, window = image(roi);
+    auto gradients = [&] {
+      if (window.channels() == 3)
+        cv::cvtColor(window, grey, cv::COLOR_BGR2GRAY);
+      else
+        grey = window;
+      cv::Sobel(grey, dx, CV_16S, 1, 0, 3);
+      cv::Sobel(grey, dy, CV_16S, 0, 1, 3);
+    };
+    gradients();
+    // A noisy sensor: Canny would mark the noise and break the finger's area
+    // apart. Estimate the noise from the window (median |dI/dx| of a flat
+    // image with noise sigma is 2.34 sigma in Sobel units) and smooth it back
+    // to what the thresholds assume.
+    const double noise = MedianAbs(dx) / 2.34;
+    if (noise > options_.max_noise_grey) {
+      cv::GaussianBlur(image(roi), window, cv::Size(0, 0), std::min(2.5, 0.5 * noise / options_.max_noise_grey + 0.3));
+      gradients();
+    }
     cv::Canny(dx, dy, edges, options_.canny_low_grey * kSobelPerGrey, options_.canny_high_grey * kSobelPerGrey);
     cv::Mat sign(edges.size(), CV_8S, cv::Scalar(0));
     sign.setTo(1, edges);  // unsigned: the background behind a finger changes brightness along it
@@ -660,7 +685,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     if (width_px < 3) continue;
     // The tip: the lowest point of the finger's own area (FillFinger), if
     // that area ends in a rounded end and is not the scene behind.
-    std::optional<Fill> fill = FillFinger(image(roi), edges, dy, roi, left, right, y_end, width_px, options_.fill_step_grey);
+    std::optional<Fill> fill = FillFinger(window, edges, dy, roi, left, right, y_end, width_px, options_.fill_step_grey);
     WindowOutcome& outcome = st.roi_outcome.back();
     outcome = WindowOutcome::kNoArea;
     if (!fill) continue;

@@ -36,6 +36,7 @@ struct DetectorOptions {
   double curve_end_windows = 1;        // 1: also a window at each rounded lower end of a low-resolution curve
   // --- high resolution, inside the interest regions ---
   double roi_pad_px = 24;              // high-resolution window around each low-resolution pair
+  double max_noise_grey = 2.5;         // sensor noise (sigma) above which a window is smoothed before Canny and the fill
   double canny_low_grey = 6;           // Canny hysteresis thresholds (Sobel 3x3 magnitude / 4)
   double canny_high_grey = 14;
   double max_slope_deg = 50;           // lines further than this from the mirror direction are dropped
