@@ -637,11 +637,12 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     gradients();
     // A noisy sensor: Canny would mark the noise and break the finger's area
     // apart. Estimate the noise from the window (median |dI/dx| of a flat
-    // image with noise sigma is 2.34 sigma in Sobel units) and smooth it back
-    // to what the thresholds assume.
+    // image with noise sigma is 2.34 sigma in Sobel units) and take a 3x3
+    // median first: it keeps the finger's outline sharp (a Gaussian blur
+    // measured far worse: the area then leaks through softened outlines).
     const double noise = MedianAbs(dx) / 2.34;
     if (noise > options_.max_noise_grey) {
-      cv::GaussianBlur(image(roi), window, cv::Size(0, 0), std::min(2.5, 0.5 * noise / options_.max_noise_grey + 0.3));
+      cv::medianBlur(image(roi), window, 3);
       gradients();
     }
     cv::Canny(dx, dy, edges, options_.canny_low_grey * kSobelPerGrey, options_.canny_high_grey * kSobelPerGrey);

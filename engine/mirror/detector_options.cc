@@ -25,7 +25,7 @@ const DetectorOptionInfo kTable[] = {
     {"unreflected_windows", "0/1", "1: two edges a finger's width apart, over the display, get a window even when their reflections were not found (dim glass)", &O::unreflected_windows, 0, 1},
     {"curve_end_windows", "0/1", "1: fingers whose sides were not paired get a window at each rounded lower end of a low-resolution Canny curve that is a fingertip's width", &O::curve_end_windows, 0, 1},
     {"roi_pad_px", "px", "High-resolution window margin around each low-resolution pair", &O::roi_pad_px, 0, 200},
-    {"max_noise_grey", "grey", "Sensor noise (sigma, estimated per window) above which the window is smoothed before Canny and the finger's area", &O::max_noise_grey, 0.5, 30},
+    {"max_noise_grey", "grey", "Sensor noise (sigma, estimated per window) above which the window gets a 3x3 median filter before Canny and the finger's area", &O::max_noise_grey, 0.5, 30},
     {"canny_low_grey", "grey", "Canny lower hysteresis threshold", &O::canny_low_grey, 1, 255},
     {"canny_high_grey", "grey", "Canny upper hysteresis threshold", &O::canny_high_grey, 1, 255},
     {"max_slope_deg", "deg", "High-resolution lines leaning further from the mirror direction are dropped (horizontal edges)", &O::max_slope_deg, 5, 85},
