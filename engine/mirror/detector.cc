@@ -261,17 +261,18 @@ std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::M
 
 namespace {
 
-// Median of |v| over a CV_16S image (every other pixel).
+// Median of |v| over a CV_16S image, from a histogram of every fourth pixel
+// of every fourth row (values above 255 count as 255).
 double MedianAbs(const cv::Mat& m) {
-  std::vector<int16_t> v;
-  v.reserve(m.total() / 4 + 1);
-  for (int y = 0; y < m.rows; y += 2) {
+  int histogram[256] = {};
+  int n = 0;
+  for (int y = 0; y < m.rows; y += 4) {
     const int16_t* p = m.ptr<int16_t>(y);
-    for (int x = 0; x < m.cols; x += 2) v.push_back(static_cast<int16_t>(std::abs(p[x])));
+    for (int x = 0; x < m.cols; x += 4, ++n) ++histogram[std::min(255, std::abs(static_cast<int>(p[x])))];
   }
-  if (v.empty()) return 0;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
+  for (int v = 0, seen = 0; v < 256; ++v)
+    if ((seen += histogram[v]) * 2 >= n && n > 0) return v;
+  return 0;
 }
 
 // Mean of a low-resolution image over the pixels of a full-resolution mask
@@ -623,58 +624,83 @@ void CameraDetector::HighRes(const cv::Mat& image) {
   jo.gap_px = options_.join_gap_px;
   jo.strength_ratio = 1e9;
 
+  // Windows overlap (the sum of their areas is often twice their union):
+  // gradients and Canny once over the box around them all, each window a view.
+  cv::Rect all;
+  for (const LowResFinger& finger : st.low_fingers) all = all.area() ? (all | finger.roi) : finger.roi;
+  cv::Mat all_grey, all_dx, all_dy, all_edges;
+  if (all.area() > 0) {
+    if (image.channels() == 3)
+      cv::cvtColor(image(all), all_grey, cv::COLOR_BGR2GRAY);
+    else
+      all_grey = image(all);
+    cv::Sobel(all_grey, all_dx, CV_16S, 1, 0, 3);
+    cv::Sobel(all_grey, all_dy, CV_16S, 0, 1, 3);
+    cv::Canny(all_dx, all_dy, all_edges, options_.canny_low_grey * kSobelPerGrey, options_.canny_high_grey * kSobelPerGrey);
+  }
+  // ... and the lines once: the box's lines, each window takes those it holds.
+  std::vector<EdgeLine> all_lines;
+  if (all.area() > 0) {
+    cv::Mat sign(all_edges.size(), CV_8S, cv::Scalar(0));
+    sign.setTo(1, all_edges);  // unsigned: the background behind a finger changes brightness along it
+    for (const auto& l : JoinBrokenLines(FitLines(GrowVerticalRegions(sign, cv::abs(all_dx), lo.min_rows), lo), jo)) {
+      EdgeLine s = Shifted(l, all.x, all.y);
+      const double md = geometry ? geometry->MirrorDirectionDegFast(s.Bottom()) : 0.0;
+      if (std::abs(s.AngleDeg() - md) > options_.max_slope_deg) continue;  // horizontal edges: noise
+      st.high_lines.push_back(s);
+      if (s.y1 - s.y0 >= lo.min_rows) all_lines.push_back(s);
+    }
+  }
   for (const LowResFinger& finger : st.low_fingers) {
     const cv::Rect& roi = finger.roi;
-    cv::Mat grey, dx, dy, edges, window = image(roi);
-    auto gradients = [&] {
-      if (window.channels() == 3)
-        cv::cvtColor(window, grey, cv::COLOR_BGR2GRAY);
-      else
-        grey = window;
-      cv::Sobel(grey, dx, CV_16S, 1, 0, 3);
-      cv::Sobel(grey, dy, CV_16S, 0, 1, 3);
-    };
-    gradients();
+    const cv::Rect in_all = roi - all.tl();
+    cv::Mat dx = all_dx(in_all), dy = all_dy(in_all), edges = all_edges(in_all), window = image(roi);
     // A noisy sensor: Canny would mark the noise and break the finger's area
     // apart. Estimate the noise from the window (median |dI/dx| of a flat
     // image with noise sigma is 2.34 sigma in Sobel units) and take a 3x3
     // median first: it keeps the finger's outline sharp (a Gaussian blur
     // measured far worse: the area then leaks through softened outlines).
     const double noise = MedianAbs(dx) / 2.34;
+    const std::vector<EdgeLine>* lines = &all_lines;
+    std::vector<EdgeLine> own_lines;  // of a smoothed window
     if (noise > options_.max_noise_grey) {
+      cv::Mat grey;
       cv::medianBlur(image(roi), window, 3);
-      gradients();
+      if (window.channels() == 3)
+        cv::cvtColor(window, grey, cv::COLOR_BGR2GRAY);
+      else
+        grey = window;
+      cv::Sobel(grey, dx, CV_16S, 1, 0, 3);
+      cv::Sobel(grey, dy, CV_16S, 0, 1, 3);
+      cv::Canny(dx, dy, edges, options_.canny_low_grey * kSobelPerGrey, options_.canny_high_grey * kSobelPerGrey);
+      cv::Mat sign(edges.size(), CV_8S, cv::Scalar(0));
+      sign.setTo(1, edges);
+      for (const auto& l : JoinBrokenLines(FitLines(GrowVerticalRegions(sign, cv::abs(dx), lo.min_rows), lo), jo)) {
+        EdgeLine s = Shifted(l, roi.x, roi.y);
+        const double md = geometry ? geometry->MirrorDirectionDegFast(s.Bottom()) : 0.0;
+        if (std::abs(s.AngleDeg() - md) <= options_.max_slope_deg && s.y1 - s.y0 >= lo.min_rows) own_lines.push_back(s);
+      }
+      lines = &own_lines;
     }
-    cv::Canny(dx, dy, edges, options_.canny_low_grey * kSobelPerGrey, options_.canny_high_grey * kSobelPerGrey);
-    cv::Mat sign(edges.size(), CV_8S, cv::Scalar(0));
-    sign.setTo(1, edges);  // unsigned: the background behind a finger changes brightness along it
-    cv::Mat strength = cv::abs(dx);
-    auto lines = JoinBrokenLines(FitLines(GrowVerticalRegions(sign, strength, lo.min_rows), lo), jo);
     // Refine each of the finger's two edges with the best matching
-    // full-resolution line (near it at its end, same direction).
+    // full-resolution line in the window (near it at its end, same direction).
     EdgeLine left = finger.left, right = finger.right;
     double best_l = 1e9, best_r = 1e9;
-    for (auto& l : lines) {
-      l.open_top = l.y0 <= 1;
-      l.open_bottom = l.y1 >= roi.height - 2;
-      EdgeLine s = Shifted(l, roi.x, roi.y);
-      double md = geometry ? geometry->MirrorDirectionDegFast(s.Bottom()) : 0.0;
-      if (std::abs(s.AngleDeg() - md) > options_.max_slope_deg) continue;  // horizontal edges: noise
-      st.high_lines.push_back(s);
-      if (s.y1 - s.y0 < lo.min_rows) continue;
+    for (const EdgeLine& s : finger.single_edge ? std::vector<EdgeLine>{} : *lines) {
+      const double mid = 0.5 * (s.y0 + s.y1);
+      if (s.y1 < roi.y || s.y0 > roi.br().y || s.X(mid) < roi.x || s.X(mid) > roi.br().x) continue;
       for (int side = 0; side < 2; ++side) {
-        if (finger.single_edge) continue;
         const EdgeLine& coarse = side == 0 ? finger.left : finger.right;
         double y = std::min(s.y1, coarse.y1);
         double off = std::abs(s.X(y) - coarse.X(y));
         double ang = std::abs(s.AngleDeg() - coarse.AngleDeg());
         if (off > 1.5 * st.factor + 2 || ang > 2 * options_.join_angle_deg) continue;
-        double cost = off + 0.2 * ang - 0.02 * (s.y1 - s.y0);
+        double cost = off + 0.2 * ang - 0.02 * (std::min(s.y1, double(roi.br().y)) - std::max(s.y0, double(roi.y)));
         if (side == 0 && cost < best_l) best_l = cost, left = s;
         if (side == 1 && cost < best_r) best_r = cost, right = s;
       }
     }
-    st.roi_canny.push_back(edges);
+    st.roi_canny.push_back(edges.clone());
     st.roi_fill.emplace_back();
     st.roi_outcome.push_back(WindowOutcome::kTooNarrow);
     st.roi_bottom.emplace_back(-1, -1);
