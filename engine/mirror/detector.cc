@@ -753,9 +753,12 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     st.detections.push_back(d);
   }
   // One detection per fingertip: windows overlap (and a single edge is tried
-  // on both sides), so keep the best within half a finger's width.
+  // on both sides).
+  // Among detections within half a finger's width of each other keep the
+  // lowest: a finger's tip is its lowest point, and the area of the same
+  // finger stopped higher up (at a shading edge, a band behind) is not.
   std::sort(st.detections.begin(), st.detections.end(),
-            [](const Detection& a, const Detection& b) { return a.score > b.score; });
+            [](const Detection& a, const Detection& b) { return a.tip_px.y > b.tip_px.y; });
   std::vector<Detection> kept;
   for (const auto& d : st.detections) {
     bool near = false;
