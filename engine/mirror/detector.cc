@@ -327,6 +327,7 @@ void CameraDetector::CopyState(const State& from, State& to) {
   from.background.copyTo(to.background);
   from.previous.copyTo(to.previous);
   to.last_tips_px = from.last_tips_px;
+  to.last_fingers = from.last_fingers;
 }
 
 const DetectorStages& CameraDetector::Process(const cv::Mat& image) {
@@ -355,11 +356,27 @@ const DetectorStages& CameraDetector::Run(const cv::Mat& image, State& state) {
   Interest(state);
   st.stage_ms[static_cast<int>(Stage::kInterest)] = MsSince(t);
   LowResLines();
+  // Last frame's fingers are looked at again where they were: a tip the
+  // low-resolution pass misses for a frame is not lost (its own area still
+  // has to end round and differ from the background).
+  for (LowResFinger f : state.last_fingers) {
+    if (f.track_frames >= options_.track_frames) continue;
+    f.from_track = true;
+    st.low_fingers.push_back(f);
+  }
   t = Clock::now();
   HighRes(image);
   st.stage_ms[static_cast<int>(Stage::kHighRes)] = MsSince(t);
   state.last_tips_px.clear();
-  for (const auto& d : st.detections) state.last_tips_px.push_back(d.tip_px);
+  state.last_fingers.clear();
+  for (const auto& d : st.detections) {
+    state.last_tips_px.push_back(d.tip_px);
+    if (d.window < 0) continue;
+    LowResFinger f = refined_[d.window];
+    f.track_frames = f.from_track ? f.track_frames + 1 : 0;
+    f.last_tip = d.tip_px;
+    state.last_fingers.push_back(f);
+  }
   st.total_ms = MsSince(t_start);
   return st;
 }
@@ -612,6 +629,7 @@ void CameraDetector::LowResLines() {
 void CameraDetector::HighRes(const cv::Mat& image) {
   DetectorStages& st = stages_;
   const MirrorGeometry* geometry = geometry_ ? &*geometry_ : nullptr;
+  refined_.clear();
   LineFitOptions lo;
   lo.min_rows = std::max(4, cvRound(options_.min_edge_length_px * 0.5));
   lo.split_residual_px = std::max(0.5, options_.split_residual_px * 0.5);
@@ -701,6 +719,9 @@ void CameraDetector::HighRes(const cv::Mat& image) {
       }
     }
     st.roi_canny.push_back(edges.clone());
+    refined_.push_back(finger);
+    refined_.back().left = left;
+    refined_.back().right = right;
     st.roi_fill.emplace_back();
     st.roi_outcome.push_back(WindowOutcome::kTooNarrow);
     st.roi_bottom.emplace_back(-1, -1);
@@ -736,12 +757,14 @@ void CameraDetector::HighRes(const cv::Mat& image) {
       double lift = 0.5 * width_px * (1 - std::cos(dep));
       tip -= lift * cv::Point2d(std::sin(md * CV_PI / 180), std::cos(md * CV_PI / 180));
     }
+    if (finger.from_track && cv::norm(tip - finger.last_tip) > options_.track_move_fraction * width_px) continue;
     Detection d;
     d.tip_px = tip;
+    d.window = static_cast<int>(st.rois.size()) - 1;
     double m = 0.5 * (left.m + right.m);
     d.yaw_deg = std::atan2(1.0, m) * 180.0 / CV_PI;
     d.width_px = width_px;
-    const double pair_cost = finger.from_cup || finger.unreflected ? 1.0
+    const double pair_cost = finger.from_cup || finger.unreflected || finger.from_track ? 1.0
                                              : st.low_pairs[finger.left_pair].cost + st.low_pairs[finger.right_pair].cost;
     // A finger fills the corridor between its edges.
     const double filled = std::min(1.0, fill->width_fraction);

@@ -36,6 +36,7 @@ struct Detection {
   double score = 0;          // 0..1
   double width_px = 0;       // finger width at the tip
   int left_pair = -1, right_pair = -1;  // indices into DetectorStages::low_pairs
+  int window = -1;           // index into DetectorStages::rois / low_fingers
 };
 
 enum class Stage { kLowRes, kInterest, kEdges, kLines, kPairs, kHighRes, kCount };
@@ -50,6 +51,9 @@ struct LowResFinger {
   bool single_edge = false;              // the other edge is a guess of typical width
   bool from_cup = false;                 // no paired edges: a rounded lower end of a low-resolution curve
   bool unreflected = false;              // two edges a finger's width apart whose reflections were not found
+  bool from_track = false;               // last frame's finger, looked at again where it was
+  int track_frames = 0;                  // from_track: frames since a window of another kind found it
+  cv::Point2d last_tip{-1, -1};          // from_track: where its tip was
   cv::Rect roi;                          // its high-resolution window
 };
 
@@ -126,6 +130,7 @@ class CameraDetector {
     cv::Mat background;   // CV_32F low resolution
     cv::Mat previous;     // CV_8U low resolution
     std::vector<cv::Point2d> last_tips_px;
+    std::vector<LowResFinger> last_fingers;  // the fingers last frame's tips came from (refined edges)
   };
   static void CopyState(const State& from, State& to);
   const DetectorStages& Run(const cv::Mat& image, State& state);
@@ -137,6 +142,7 @@ class CameraDetector {
   std::optional<MirrorGeometry> geometry_;
   int factor_;
   State state_, before_last_;
+  std::vector<LowResFinger> refined_;  // per window: its finger with the high-resolution edges
   DetectorStages stages_;
 };
 

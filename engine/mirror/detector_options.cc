@@ -24,6 +24,8 @@ const DetectorOptionInfo kTable[] = {
     {"display_margin_mm", "mm", "A finger's foot on the glass may lie this far outside the display", &O::display_margin_mm, 0, 200},
     {"unreflected_windows", "0/1", "1: two edges a finger's width apart, over the display, get a window even when their reflections were not found (dim glass)", &O::unreflected_windows, 0, 1},
     {"curve_end_windows", "0/1", "1: fingers whose sides were not paired get a window at each rounded lower end of a low-resolution Canny curve that is a fingertip's width", &O::curve_end_windows, 0, 1},
+    {"track_frames", "frames", "Last frame's fingers get their window again: for at most this many frames in a row in which no other window found them (0: off)", &O::track_frames, 0, 30},
+    {"track_move_fraction", "ratio", "... and such a window's tip must lie within this fraction of the finger's width of last frame's", &O::track_move_fraction, 0, 3},
     {"roi_pad_px", "px", "High-resolution window margin around each low-resolution pair", &O::roi_pad_px, 0, 200},
     {"max_noise_grey", "grey", "Sensor noise (sigma, estimated per window) above which the window gets a 3x3 median filter before Canny and the finger's area", &O::max_noise_grey, 0.5, 30},
     {"canny_low_grey", "grey", "Canny lower hysteresis threshold", &O::canny_low_grey, 1, 255},

@@ -34,6 +34,8 @@ struct DetectorOptions {
   double display_margin_mm = 15;       // a pair's foot may lie this far outside the display
   double unreflected_windows = 1;      // 1: also a window for two edges a finger's width apart without reflections
   double curve_end_windows = 1;        // 1: also a window at each rounded lower end of a low-resolution curve
+  double track_frames = 1;             // a finger is looked for again where it was, for this many frames without other evidence
+  double track_move_fraction = 0.5;    // ... and its tip may have moved this fraction of the finger's width
   // --- high resolution, inside the interest regions ---
   double roi_pad_px = 24;              // high-resolution window around each low-resolution pair
   double max_noise_grey = 2.5;         // sensor noise (sigma) above which a window is smoothed before Canny and the fill
