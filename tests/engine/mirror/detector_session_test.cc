@@ -49,7 +49,7 @@ DetectionScore RunSession(const std::string& dir, bool verbose) {
 
 // Issue 4's target (>= 95% recall and precision within 6 px, median <= 1.5 px).
 // NOT MET YET, so disabled rather than weakened: on the default simulated
-// session the pipeline measures recall 0.28, precision 0.31, median 1.12 px
+// session the pipeline measures recall 0.64, precision 0.50, median 1.20 px
 // (README "2D finger detection"). Run it by hand with
 // --gtest_also_run_disabled_tests (MT_DETECT_SESSION=dir to score a session,
 // MT_VERBOSE=1 for per-frame misses).
@@ -65,15 +65,15 @@ TEST(CameraDetector, DISABLED_FindsSimulatedFingertips) {
 }
 
 // What the pipeline does reach today, as a floor that catches a regression:
-// on the default simulated session recall 0.28, precision 0.31, median
-// 1.12 px (before the finger's own area found the tip: 0.24, 0.06, 0.86 px).
+// on the default simulated session recall 0.64, precision 0.50, median
+// 1.20 px (before the finger's own area found the tip: 0.24, 0.06, 0.86 px).
 TEST(CameraDetector, HoldsItsMeasuredAccuracyOnTheDefaultSession) {
   const std::string session = (testing::TempDir() / "floor").string();
   sim::WriteMirrorSession(session, sim::MirrorSessionOptions{});
   DetectionScore s = RunSession(session, false);
   std::printf("recall %.3f precision %.3f median %.2f px\n", s.Recall(), s.Precision(), s.MedianErrorPx());
-  EXPECT_GE(s.Recall(), 0.25);
-  EXPECT_GE(s.Precision(), 0.25);
+  EXPECT_GE(s.Recall(), 0.58);
+  EXPECT_GE(s.Precision(), 0.45);
   EXPECT_LE(s.MedianErrorPx(), 1.5);
 }
 
