@@ -578,7 +578,7 @@ void CameraDetector::LowResLines() {
   // edge, the finger of typical width on either side of it; the
   // high-resolution pass keeps the side where it finds the rounded end.
   const double typical_mm = 0.5 * (options_.min_finger_width_mm + options_.max_finger_width_mm);
-  for (int i = 0; i < np; ++i) {
+  for (int i = 0; i < np && options_.single_edge_windows > 0.5; ++i) {
     if (used[i]) continue;
     const ReflectionPair& p = st.low_pairs[i];
     double px_per_mm = (geometry && p.mirror) ? geometry->PxPerMm(p.mirror->point_in_display) : 0.0;

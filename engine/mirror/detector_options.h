@@ -32,6 +32,7 @@ struct DetectorOptions {
   double pair_dx_px = 10;              // nearest end points at most this far apart across the mirror line
   double max_hover_mm = 40;            // highest fingertip above the glass that is tracked
   double display_margin_mm = 15;       // a pair's foot may lie this far outside the display
+  double single_edge_windows = 1;      // 1: one paired edge without a partner is tried as a finger on either side
   double unreflected_windows = 1;      // 1: also a window for two edges a finger's width apart without reflections
   double curve_end_windows = 1;        // 1: also a window at each rounded lower end of a low-resolution curve
   double track_frames = 1;             // a finger is looked for again where it was, for this many frames without other evidence
