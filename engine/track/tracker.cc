@@ -9,7 +9,7 @@ namespace mt::track {
 
 void TrackerOptions::Check() const {
   if (!(touch_mm >= 0) || !(hysteresis_mm >= 0) || !(gate_mm > 0) || max_missed_frames < 0 || report_missed_frames < 0 ||
-      confirm_frames < 1 ||
+      confirm_frames < 1 || !(min_separation_mm >= 0) ||
       !(smoothing > 0 && smoothing <= 1))
     throw std::invalid_argument("tracker options out of range");
 }
@@ -130,12 +130,33 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     ++tr.hits;
     tr.last_time_s = time_s;
   }
-  // End tracks missed too long; start new ones.
+  // Two fingertips' lowest points are at least about a finger's thickness
+  // apart, whichever way they point: a track or a measurement closer than
+  // min_separation_mm to another is one tip seen twice (two correspondence
+  // hypotheses of one finger, one often with a wrong direction), not a
+  // second finger. The track with the longer history keeps the tip.
+  auto same_tip = [&](const cv::Point3d& a, const cv::Point3d& b) {
+    return cv::norm(cv::Vec3d(a - b)) <= options_.min_separation_mm;
+  };
+  std::vector<char> merged(tracks_.size(), 0);
+  for (size_t i = 0; i < tracks_.size(); ++i)
+    for (size_t j = i + 1; j < tracks_.size(); ++j) {
+      const TrackedTip &a = tracks_[i].tip, &b = tracks_[j].tip;
+      if (merged[i] || merged[j] || !same_tip(a.position, b.position)) continue;
+      const bool drop_j = tracks_[i].hits > tracks_[j].hits || (tracks_[i].hits == tracks_[j].hits && a.id < b.id);
+      merged[drop_j ? j : i] = 1;
+    }
+  for (size_t i = 0; i < tracks_.size(); ++i)
+    if (merged[i]) tracks_[i].tip.missed_frames = options_.max_missed_frames + 1;
+  // End tracks missed too long (and the merged ones); start new ones.
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
                                [&](const Track& t) { return t.tip.missed_frames > options_.max_missed_frames; }),
                 tracks_.end());
   for (int m = 0; m < nm; ++m) {
     if (taken[m]) continue;
+    bool duplicate = false;
+    for (size_t k = 0; k < tracks_.size() && !duplicate; ++k) duplicate = same_tip(meas[m].point_in_display, tracks_[k].tip.position);
+    if (duplicate) continue;
     Track t;
     t.tip.id = next_id_++;
     t.tip.position = meas[m].point_in_display;
