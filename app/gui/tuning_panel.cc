@@ -19,10 +19,10 @@ void DrawTuningPanel(AppState& app, ImVec2 pos, ImVec2 size) {
   StageOverlays& o = app.overlays;
   const std::pair<const char*, bool*> toggles[] = {{"interest", &o.interest}, {"edges", &o.edges},   {"regions", &o.regions},
                                                    {"lines", &o.lines},       {"joins", &o.joins},   {"pairs", &o.pairs},
-                                                   {"windows", &o.windows},   {"canny", &o.canny},   {"finger areas", &o.fills},
+                                                   {"windows", &o.windows},   {"canny", &o.canny},   {"areas", &o.fills},
                                                    {"tips", &o.tips}};
   for (size_t i = 0; i < std::size(toggles); ++i) {
-    if (i != 0 && i != 4) ImGui::SameLine();  // two rows, as before
+    if (i != 0 && i != 5) ImGui::SameLine();  // two rows
     ImGui::Checkbox(toggles[i].first, toggles[i].second);
   }
   // Per camera: stage counts and times.
