@@ -130,56 +130,50 @@ std::vector<Cup> FindCups(const cv::Mat& edges, int k, double rise) {
 
 }  // namespace
 
-std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
-                               const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step) {
-  cv::Mat barrier(roi.height + 2, roi.width + 2, CV_8U, cv::Scalar(1));
-  for (int y = 0; y < roi.height; ++y) {
-    const double gy = y + roi.y;
-    const int a = std::max(0, cvCeil(left.X(gy) + 1) - roi.x), b = std::min(roi.width - 1, cvFloor(right.X(gy) - 1) - roi.x);
-    const uint8_t* e = edges.ptr<uint8_t>(y);
-    uint8_t* m = barrier.ptr<uint8_t>(y + 1) + 1;
-    for (int x = a; x <= b; ++x) m[x] = e[x] ? 1 : 0;
-  }
-  const double ys = y_end - 0.6 * width_px;
-  const cv::Point seed(cvRound(0.5 * (left.X(ys) + right.X(ys))) - roi.x, cvRound(ys) - roi.y);
-  if (seed.x < 0 || seed.y < 0 || seed.x >= roi.width || seed.y >= roi.height) return std::nullopt;
-  if (barrier.at<uint8_t>(seed.y + 1, seed.x + 1)) return std::nullopt;
-  cv::Rect box;
-  const int area = cv::floodFill(window, barrier, seed, cv::Scalar(), &box, cv::Scalar::all(step), cv::Scalar::all(step),
-                                 4 | cv::FLOODFILL_MASK_ONLY | (255 << 8));
-  if (area < 0.3 * width_px * width_px || box.y + box.height >= roi.height - 1) return std::nullopt;
-  // The rounded end is often shaded apart from the body (it turns away from
-  // the light), and Canny marks that across the finger. Grow on past such an
-  // edge when what lies below it is small, ends inside the window and is of
-  // the body's colour (chromaticity; the shading only darkens it). The gap to
-  // the reflection is the background's colour; the reflection is long.
-  const cv::Rect inner(1, 1, roi.width, roi.height);
+namespace {
+
+// The mask FillFinger works in: floodFill's, one pixel larger all round.
+// 1 = barrier (outside the corridor, or a Canny edge), 0 = free, 255 = the
+// finger's area, 128 = a try, 2 = a rejected try.
+cv::Rect Inner(const cv::Rect& roi) { return {1, 1, roi.width, roi.height}; }
+
+int FloodInto(cv::Mat& window, cv::Mat& mask, cv::Point seed, double step, int value, cv::Rect* box) {
+  return cv::floodFill(window, mask, seed, cv::Scalar(), box, cv::Scalar::all(step), cv::Scalar::all(step),
+                       4 | cv::FLOODFILL_MASK_ONLY | (value << 8));
+}
+
+// The rounded end is often shaded apart from the body (it turns away from
+// the light), and Canny marks that across the finger. Grows on past such an
+// edge (up to twice) when what lies below it is small, ends inside the
+// window and is of the body's colour (chromaticity; the shading only darkens
+// it). The gap to the reflection is the background's colour; the reflection
+// is long.
+void GrowPastShadingEdge(cv::Mat& window, cv::Mat& mask, const cv::Rect& roi, double width_px, double step, cv::Rect& box) {
   for (int pass = 0; pass < 2; ++pass) {
     const int row = box.y + box.height - 1;
-    const uint8_t* last_row = barrier.ptr<uint8_t>(row + 1) + 1;
+    const uint8_t* last_row = mask.ptr<uint8_t>(row + 1) + 1;
     double cx = 0;
     int cn = 0;
     for (int x = 0; x < roi.width; ++x)
       if (last_row[x] == 255) cx += x, ++cn;
-    if (cn == 0) break;
+    if (cn == 0) return;
     const int col = cvRound(cx / cn);
     cv::Point next(-1, -1);
     for (int y = row + 1; y <= std::min(roi.height - 1, row + 4); ++y) {
-      const uint8_t v = barrier.at<uint8_t>(y + 1, col + 1);
+      const uint8_t v = mask.at<uint8_t>(y + 1, col + 1);
       if (v == 0) {
         next = cv::Point(col, y);
         break;
       }
       if (v != 1) break;  // not an edge pixel: a wall, or an earlier try
     }
-    if (next.x < 0) break;
+    if (next.x < 0) return;
     cv::Rect more;
-    const int more_area = cv::floodFill(window, barrier, next, cv::Scalar(), &more, cv::Scalar::all(step),
-                                        cv::Scalar::all(step), 4 | cv::FLOODFILL_MASK_ONLY | (128 << 8));
+    const int more_area = FloodInto(window, mask, next, step, 128, &more);
     bool same = more.y + more.height < roi.height - 1 && more.height <= 1.2 * width_px &&
                 more_area <= 1.5 * width_px * width_px;
+    cv::Mat inside = mask(Inner(roi));
     if (same) {
-      const cv::Mat inside = barrier(inner);
       const cv::Scalar body = cv::mean(window, inside == 255), end = cv::mean(window, inside == 128);
       const double sb = body[0] + body[1] + body[2] + 1e-9, se = end[0] + end[1] + end[2] + 1e-9;
       const double ratio = se / sb;
@@ -188,74 +182,99 @@ std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::M
         for (int c = 0; c < 3; ++c) chroma = std::max(chroma, std::abs(body[c] / sb - end[c] / se));
       same = chroma < 0.04 && ratio > 0.35 && ratio < 1.5;
     }
-    cv::Mat inside = barrier(inner);
     inside.setTo(same ? 255 : 2, inside == 128);  // a rejected try stays a barrier
-    if (!same) break;
+    if (!same) return;
     box |= more;
   }
-  // A finger touching the glass meets its reflection at the tip, and the
-  // area may have run on into the reflection: the two rounded ends make a
-  // waist. Cut at the first waist below the seed (narrow, and widening again
-  // soon below it); the tip is there.
-  bool waist = false;
-  {
-    const cv::Mat inside = barrier(inner);
-    std::vector<int> widths(roi.height, 0);
-    for (int y = box.y; y < box.y + box.height; ++y) {
-      const uint8_t* m = inside.ptr<uint8_t>(y);
-      for (int x = box.x; x < box.x + box.width; ++x) widths[y] += m[x] == 255;
-    }
-    const int from = std::max(box.y, seed.y + cvRound(0.3 * width_px)), to = box.y + box.height - 1;
-    const int reach = std::max(3, cvRound(width_px));
-    for (int y = from + 1; y < to && !waist; ++y) {
-      const int w = widths[y];
-      if (w == 0 || w > 0.35 * width_px || w > widths[y - 1] || w > widths[y + 1]) continue;
-      int wider = 0;
-      for (int k = y + 1; k <= std::min(to, y + reach); ++k) wider = std::max(wider, widths[k]);
-      if (wider < 0.6 * width_px) continue;
-      inside.rowRange(y + 1, roi.height).setTo(0, inside.rowRange(y + 1, roi.height) == 255);
-      box.height = y - box.y + 1;
-      waist = true;
-    }
+}
+
+// A finger touching the glass meets its reflection at the tip, and the area
+// may have run on into the reflection: the two rounded ends make a waist.
+// Cuts at the first waist below from_row (narrow, and widening again soon
+// below it); true when it cut.
+bool CutAtWaist(cv::Mat& mask, const cv::Rect& roi, int from_row, double width_px, cv::Rect& box) {
+  cv::Mat inside = mask(Inner(roi));
+  std::vector<int> widths(roi.height, 0);
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const uint8_t* m = inside.ptr<uint8_t>(y);
+    for (int x = box.x; x < box.x + box.width; ++x) widths[y] += m[x] == 255;
   }
+  const int from = std::max(box.y, from_row), to = box.y + box.height - 1;
+  const int reach = std::max(3, cvRound(width_px));
+  for (int y = from + 1; y < to; ++y) {
+    const int w = widths[y];
+    if (w == 0 || w > 0.35 * width_px || w > widths[y - 1] || w > widths[y + 1]) continue;
+    int wider = 0;
+    for (int k = y + 1; k <= std::min(to, y + reach); ++k) wider = std::max(wider, widths[k]);
+    if (wider < 0.6 * width_px) continue;
+    inside.rowRange(y + 1, roi.height).setTo(0, inside.rowRange(y + 1, roi.height) == 255);
+    box.height = y - box.y + 1;
+    return true;
+  }
+  return false;
+}
+
+// Sub-pixel row of the brightness step below bottom_row in column col: where
+// |dI/dy| peaks (Canny keeps one of the two pixels either side of a step).
+double StepBelow(const cv::Mat& dy, int bottom_row, int col) {
+  int best = -1;
+  double g_best = 0;
+  for (int y = bottom_row; y <= std::min(dy.rows - 1, bottom_row + 3); ++y) {
+    const double g = std::abs(dy.at<int16_t>(y, col));
+    if (g > g_best) g_best = g, best = y;
+  }
+  if (best <= 0 || best + 1 >= dy.rows) return bottom_row + 1.0;
+  const double g0 = std::abs(dy.at<int16_t>(best - 1, col)), g2 = std::abs(dy.at<int16_t>(best + 1, col));
+  const double den = g0 - 2 * g_best + g2;
+  return best + (den < 0 ? std::clamp(0.5 * (g0 - g2) / den, -0.5, 0.5) : 0.0);
+}
+
+int CountValue(const cv::Mat& mask, int row, int value) {
+  const uint8_t* m = mask.ptr<uint8_t>(row + 1) + 1;
+  int n = 0;
+  for (int x = 0; x + 2 < mask.cols; ++x) n += m[x] == value;
+  return n;
+}
+
+}  // namespace
+
+std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
+                               const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step) {
+  cv::Mat mask(roi.height + 2, roi.width + 2, CV_8U, cv::Scalar(1));
+  for (int y = 0; y < roi.height; ++y) {
+    const double gy = y + roi.y;
+    const int a = std::max(0, cvCeil(left.X(gy) + 1) - roi.x), b = std::min(roi.width - 1, cvFloor(right.X(gy) - 1) - roi.x);
+    const uint8_t* e = edges.ptr<uint8_t>(y);
+    uint8_t* m = mask.ptr<uint8_t>(y + 1) + 1;
+    for (int x = a; x <= b; ++x) m[x] = e[x] ? 1 : 0;
+  }
+  const double ys = y_end - 0.6 * width_px;
+  const cv::Point seed(cvRound(0.5 * (left.X(ys) + right.X(ys))) - roi.x, cvRound(ys) - roi.y);
+  if (seed.x < 0 || seed.y < 0 || seed.x >= roi.width || seed.y >= roi.height) return std::nullopt;
+  if (mask.at<uint8_t>(seed.y + 1, seed.x + 1)) return std::nullopt;
+  cv::Rect box;
+  const int area = FloodInto(window, mask, seed, step, 255, &box);
+  if (area < 0.3 * width_px * width_px || box.y + box.height >= roi.height - 1) return std::nullopt;
+  GrowPastShadingEdge(window, mask, roi, width_px, step, box);
+  const bool waist = CutAtWaist(mask, roi, seed.y + cvRound(0.3 * width_px), width_px, box);
   const int bottom_row = box.y + box.height - 1;
   double sum_x = 0;
-  int n = 0, across = 0;
-  const uint8_t* last = barrier.ptr<uint8_t>(bottom_row + 1) + 1;
-  const uint8_t* at_seed = barrier.ptr<uint8_t>(seed.y + 1) + 1;
-  for (int x = 0; x < roi.width; ++x) {
+  int n = 0;
+  const uint8_t* last = mask.ptr<uint8_t>(bottom_row + 1) + 1;
+  for (int x = 0; x < roi.width; ++x)
     if (last[x] == 255) sum_x += x, ++n;
-    across += at_seed[x] == 255;
-  }
   if (n == 0) return std::nullopt;
+  Fill fill;
   // A rounded end narrows towards its lowest point; a flat one (a background
   // band the corridor cuts) does not.
   const int cap_row = std::max(box.y, bottom_row - std::max(1, cvRound(0.1 * width_px)));
-  const uint8_t* cap = barrier.ptr<uint8_t>(cap_row + 1) + 1;
-  int cap_n = 0;
-  for (int x = 0; x < roi.width; ++x) cap_n += cap[x] == 255;
-  Fill fill;
-  fill.cap_fraction = cap_n / std::max(1.0, width_px - 2);
-  // Sub-pixel: the step in brightness below the lowest row is where |dI/dy|
-  // peaks (Canny keeps one of the two pixels either side of a step).
-  double y_step = bottom_row + (waist ? 0.5 : 1.0);
+  fill.cap_fraction = CountValue(mask, cap_row, 255) / std::max(1.0, width_px - 2);
+  fill.width_fraction = CountValue(mask, seed.y, 255) / std::max(1.0, width_px - 2);
+  // At a waist the tip is the waist row's middle; else the step below.
   const int col = std::clamp(cvRound(sum_x / n), 0, roi.width - 1);
-  if (!dy.empty() && !waist) {
-    int best = -1;
-    double g_best = 0;
-    for (int y = bottom_row; y <= std::min(roi.height - 1, bottom_row + 3); ++y) {
-      const double g = std::abs(dy.at<int16_t>(y, col));
-      if (g > g_best) g_best = g, best = y;
-    }
-    if (best > 0 && best + 1 < roi.height) {
-      const double g0 = std::abs(dy.at<int16_t>(best - 1, col)), g2 = std::abs(dy.at<int16_t>(best + 1, col));
-      const double den = g0 - 2 * g_best + g2;
-      y_step = best + (den < 0 ? std::clamp(0.5 * (g0 - g2) / den, -0.5, 0.5) : 0.0);
-    }
-  }
+  const double y_step = waist ? bottom_row + 0.5 : dy.empty() ? bottom_row + 1.0 : StepBelow(dy, bottom_row, col);
   fill.bottom = cv::Point2d(sum_x / n + roi.x, y_step + roi.y);
-  fill.width_fraction = across / std::max(1.0, width_px - 2);
-  fill.mask = barrier(cv::Rect(1, 1, roi.width, roi.height)) == 255;
+  fill.mask = mask(Inner(roi)) == 255;
   return fill;
 }
 
@@ -287,6 +306,34 @@ double MeanInside(const cv::Mat& low, const cv::Mat& mask, cv::Point origin, int
       if (m[x]) sum += l[std::min(low.cols - 1, (x + origin.x) / factor)], ++n;
   }
   return n ? sum / n : 0.0;
+}
+
+// Sobel gradients and Canny of an 8-bit image (grey or BGR).
+void GradientsAndCanny(const cv::Mat& image, double low, double high, cv::Mat& dx, cv::Mat& dy, cv::Mat& edges) {
+  cv::Mat grey;
+  if (image.channels() == 3)
+    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+  else
+    grey = image;
+  cv::Sobel(grey, dx, CV_16S, 1, 0, 3);
+  cv::Sobel(grey, dy, CV_16S, 0, 1, 3);
+  cv::Canny(dx, dy, edges, low, high);
+}
+
+// The lines of a Canny map whose top-left pixel is `origin` (full
+// resolution), without those leaning further than max_slope_deg from the
+// mirror direction (horizontal edges: noise).
+std::vector<EdgeLine> CannyLines(const cv::Mat& edges, const cv::Mat& dx, cv::Point origin, const LineFitOptions& lo,
+                                 const JoinOptions& jo, const MirrorGeometry* geometry, double max_slope_deg) {
+  cv::Mat sign(edges.size(), CV_8S, cv::Scalar(0));
+  sign.setTo(1, edges);  // unsigned: the background behind a finger changes brightness along it
+  std::vector<EdgeLine> out;
+  for (const auto& l : JoinBrokenLines(FitLines(GrowVerticalRegions(sign, cv::abs(dx), lo.min_rows), lo), jo)) {
+    EdgeLine s = Shifted(l, origin.x, origin.y);
+    const double md = geometry ? geometry->MirrorDirectionDegFast(s.Bottom()) : 0.0;
+    if (std::abs(s.AngleDeg() - md) <= max_slope_deg) out.push_back(s);
+  }
+  return out;
 }
 
 }  // namespace
@@ -646,27 +693,15 @@ void CameraDetector::HighRes(const cv::Mat& image) {
   // gradients and Canny once over the box around them all, each window a view.
   cv::Rect all;
   for (const LowResFinger& finger : st.low_fingers) all = all.area() ? (all | finger.roi) : finger.roi;
-  cv::Mat all_grey, all_dx, all_dy, all_edges;
-  if (all.area() > 0) {
-    if (image.channels() == 3)
-      cv::cvtColor(image(all), all_grey, cv::COLOR_BGR2GRAY);
-    else
-      all_grey = image(all);
-    cv::Sobel(all_grey, all_dx, CV_16S, 1, 0, 3);
-    cv::Sobel(all_grey, all_dy, CV_16S, 0, 1, 3);
-    cv::Canny(all_dx, all_dy, all_edges, options_.canny_low_grey * kSobelPerGrey, options_.canny_high_grey * kSobelPerGrey);
-  }
+  const double canny_low = options_.canny_low_grey * kSobelPerGrey, canny_high = options_.canny_high_grey * kSobelPerGrey;
+  cv::Mat all_dx, all_dy, all_edges;
   // ... and the lines once: the box's lines, each window takes those it holds.
   std::vector<EdgeLine> all_lines;
   if (all.area() > 0) {
-    cv::Mat sign(all_edges.size(), CV_8S, cv::Scalar(0));
-    sign.setTo(1, all_edges);  // unsigned: the background behind a finger changes brightness along it
-    for (const auto& l : JoinBrokenLines(FitLines(GrowVerticalRegions(sign, cv::abs(all_dx), lo.min_rows), lo), jo)) {
-      EdgeLine s = Shifted(l, all.x, all.y);
-      const double md = geometry ? geometry->MirrorDirectionDegFast(s.Bottom()) : 0.0;
-      if (std::abs(s.AngleDeg() - md) > options_.max_slope_deg) continue;  // horizontal edges: noise
-      st.high_lines.push_back(s);
-      if (s.y1 - s.y0 >= lo.min_rows) all_lines.push_back(s);
+    GradientsAndCanny(image(all), canny_low, canny_high, all_dx, all_dy, all_edges);
+    for (const EdgeLine& l : CannyLines(all_edges, all_dx, all.tl(), lo, jo, geometry, options_.max_slope_deg)) {
+      st.high_lines.push_back(l);
+      if (l.y1 - l.y0 >= lo.min_rows) all_lines.push_back(l);
     }
   }
   for (const LowResFinger& finger : st.low_fingers) {
@@ -682,29 +717,18 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     const std::vector<EdgeLine>* lines = &all_lines;
     std::vector<EdgeLine> own_lines;  // of a smoothed window
     if (noise > options_.max_noise_grey) {
-      cv::Mat grey;
       cv::medianBlur(image(roi), window, 3);
-      if (window.channels() == 3)
-        cv::cvtColor(window, grey, cv::COLOR_BGR2GRAY);
-      else
-        grey = window;
-      cv::Sobel(grey, dx, CV_16S, 1, 0, 3);
-      cv::Sobel(grey, dy, CV_16S, 0, 1, 3);
-      cv::Canny(dx, dy, edges, options_.canny_low_grey * kSobelPerGrey, options_.canny_high_grey * kSobelPerGrey);
-      cv::Mat sign(edges.size(), CV_8S, cv::Scalar(0));
-      sign.setTo(1, edges);
-      for (const auto& l : JoinBrokenLines(FitLines(GrowVerticalRegions(sign, cv::abs(dx), lo.min_rows), lo), jo)) {
-        EdgeLine s = Shifted(l, roi.x, roi.y);
-        const double md = geometry ? geometry->MirrorDirectionDegFast(s.Bottom()) : 0.0;
-        if (std::abs(s.AngleDeg() - md) <= options_.max_slope_deg && s.y1 - s.y0 >= lo.min_rows) own_lines.push_back(s);
-      }
+      GradientsAndCanny(window, canny_low, canny_high, dx, dy, edges);
+      for (const EdgeLine& l : CannyLines(edges, dx, roi.tl(), lo, jo, geometry, options_.max_slope_deg))
+        if (l.y1 - l.y0 >= lo.min_rows) own_lines.push_back(l);
       lines = &own_lines;
     }
     // Refine each of the finger's two edges with the best matching
     // full-resolution line in the window (near it at its end, same direction).
     EdgeLine left = finger.left, right = finger.right;
     double best_l = 1e9, best_r = 1e9;
-    for (const EdgeLine& s : finger.single_edge ? std::vector<EdgeLine>{} : *lines) {
+    static const std::vector<EdgeLine> kNone;
+    for (const EdgeLine& s : finger.single_edge ? kNone : *lines) {
       const double mid = 0.5 * (s.y0 + s.y1);
       if (s.y1 < roi.y || s.y0 > roi.br().y || s.X(mid) < roi.x || s.X(mid) > roi.br().x) continue;
       for (int side = 0; side < 2; ++side) {

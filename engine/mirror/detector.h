@@ -90,7 +90,10 @@ struct DetectorStages {
 // (extended along them) and stopped by the window's Canny edges. A finger is
 // one surface in front of whatever lies behind it, so its area crosses the
 // background edges it hides and ends at its rounded end, against the
-// background or the dimmer reflection where it touches the glass.
+// background or the dimmer reflection where it touches the glass. It grows on
+// past a shading edge across the rounded end (a small region below of the
+// body's chromaticity) and is cut at the waist where a touching finger's area
+// ran on into its reflection's.
 // window: the image inside roi (grey or BGR); edges: its Canny map; dy: its
 // vertical Sobel (CV_16S; empty: no sub-pixel step); lines and y_end in
 // full-resolution pixels. nullopt when the seed lies on an edge or
