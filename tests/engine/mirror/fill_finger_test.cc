@@ -81,5 +81,28 @@ TEST(FillFinger, WindowOffsetIsFullResolution) {
   EXPECT_NEAR(fill->bottom.y, 390.5, 0.5);
 }
 
+TEST(FillFinger, TwoFingersSideBySideEachKeepItsOwnTip) {
+  // Two fingers of the same colour 2 px apart, their ends at different
+  // heights: each corridor's area is its own finger's, and ends at its tip.
+  Window w;
+  const cv::Scalar skin(60, 70, 160);
+  cv::rectangle(w.image, cv::Point(20, 0), cv::Point(44, 70), skin, cv::FILLED);
+  cv::circle(w.image, cv::Point(32, 70), 12, skin, cv::FILLED, cv::LINE_8);  // lowest row 82
+  cv::rectangle(w.image, cv::Point(47, 0), cv::Point(71, 55), skin, cv::FILLED);
+  cv::circle(w.image, cv::Point(59, 55), 12, skin, cv::FILLED, cv::LINE_8);  // lowest row 67
+  cv::line(w.image, cv::Point(45, 0), cv::Point(45, 119), cv::Scalar(30, 35, 80));  // the shadow between them
+  cv::line(w.image, cv::Point(46, 0), cv::Point(46, 119), cv::Scalar(30, 35, 80));
+  w.Finish();
+  const cv::Rect roi(0, 0, 100, 120);
+  auto a = FillFinger(w.image, w.edges, w.dy, roi, Vertical(19.5, 0, 50), Vertical(44.5, 0, 50), 50, 25, 6);
+  auto b = FillFinger(w.image, w.edges, w.dy, roi, Vertical(46.5, 0, 40), Vertical(71.5, 0, 40), 40, 25, 6);
+  ASSERT_TRUE(a);
+  ASSERT_TRUE(b);
+  EXPECT_NEAR(a->bottom.x, 32, 1.0);
+  EXPECT_NEAR(a->bottom.y, 82.5, 0.5);
+  EXPECT_NEAR(b->bottom.x, 59, 1.0);
+  EXPECT_NEAR(b->bottom.y, 67.5, 0.5);
+}
+
 }  // namespace
 }  // namespace mt::mirror
