@@ -1,5 +1,7 @@
 #include <cstdio>
 
+#include <opencv2/imgproc.hpp>
+
 #include "app/gui/panels.h"
 
 namespace mt::gui {
@@ -61,16 +63,19 @@ void DrawStages(const AppState& app, int cam, const widgets::ImageView& v, ImDra
                               IM_COL32(255, 255, 255, 200));
           }
     }
-  if (o.fills)  // the finger's own area the tip was taken from, every other pixel
+  if (o.fills)  // the outline of the finger's own area each window grew
     for (size_t k = 0; k < st.rois.size() && k < st.roi_fill.size(); ++k) {
-      const cv::Mat& m = st.roi_fill[k];
-      for (int y = 0; y < m.rows; y += 2)
-        for (int x = (y / 2) % 2; x < m.cols; x += 2)
-          if (m.at<uint8_t>(y, x)) {
-            const ImVec2 p = v.ToScreen(ImVec2(static_cast<float>(x + st.rois[k].x), static_cast<float>(y + st.rois[k].y)));
-            dl->AddRectFilled(ImVec2(p.x - 0.5f, p.y - 0.5f), ImVec2(p.x + 0.5f + v.scale * 0.5f, p.y + 0.5f + v.scale * 0.5f),
-                              IM_COL32(255, 140, 0, 150));
-          }
+      if (st.roi_fill[k].empty()) continue;
+      std::vector<std::vector<cv::Point>> contours;
+      cv::findContours(st.roi_fill[k], contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+      const bool tip = k < st.roi_outcome.size() && st.roi_outcome[k] == mirror::WindowOutcome::kTip;
+      for (const auto& c : contours) {
+        std::vector<ImVec2> pts;
+        for (const auto& q : c)
+          pts.push_back(v.ToScreen(ImVec2(static_cast<float>(q.x + st.rois[k].x), static_cast<float>(q.y + st.rois[k].y))));
+        dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), tip ? IM_COL32(255, 150, 0, 255) : IM_COL32(255, 150, 0, 110),
+                        ImDrawFlags_Closed, tip ? 2.0f : 1.0f);
+      }
     }
   if (o.tips)
     for (const auto& d : st.detections) {
