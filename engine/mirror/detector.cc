@@ -373,7 +373,6 @@ void CameraDetector::CopyState(const State& from, State& to) {
   // copyTo reuses `to`'s buffers: no allocation per frame once sizes settle.
   from.background.copyTo(to.background);
   from.previous.copyTo(to.previous);
-  to.last_tips_px = from.last_tips_px;
   to.last_fingers = from.last_fingers;
 }
 
@@ -414,11 +413,10 @@ const DetectorStages& CameraDetector::Run(const cv::Mat& image, State& state) {
   t = Clock::now();
   HighRes(image);
   st.stage_ms[static_cast<int>(Stage::kHighRes)] = MsSince(t);
-  state.last_tips_px.clear();
+  // Every detection came from a window: its finger, with the tip, is what
+  // the next frame keeps.
   state.last_fingers.clear();
   for (const auto& d : st.detections) {
-    state.last_tips_px.push_back(d.tip_px);
-    if (d.window < 0) continue;
     LowResFinger f = refined_[d.window];
     f.track_frames = f.from_track ? f.track_frames + 1 : 0;
     f.last_tip = d.tip_px;
@@ -454,7 +452,8 @@ void CameraDetector::Interest(State& state) {
   // Keep where a finger was found last frame: a finger resting on the glass
   // stops changing but must not vanish.
   const double keep_r = options_.keep_radius_px / factor_;
-  for (const auto& p : state.last_tips_px) {
+  for (const LowResFinger& f : state.last_fingers) {
+    const cv::Point2d& p = f.last_tip;
     cv::Point c(cvRound((p.x - (factor_ - 1) * 0.5) / factor_), cvRound((p.y - (factor_ - 1) * 0.5) / factor_));
     cv::circle(interest, c, std::max(1, cvRound(keep_r)), cv::Scalar(255), cv::FILLED);
   }

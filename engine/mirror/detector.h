@@ -53,7 +53,7 @@ struct LowResFinger {
   bool unreflected = false;              // two edges a finger's width apart whose reflections were not found
   bool from_track = false;               // last frame's finger, looked at again where it was
   int track_frames = 0;                  // from_track: frames since a window of another kind found it
-  cv::Point2d last_tip{-1, -1};          // from_track: where its tip was
+  cv::Point2d last_tip{-1, -1};          // in the detector's state: where last frame's tip was
   cv::Rect roi;                          // its high-resolution window
 };
 
@@ -132,8 +132,7 @@ class CameraDetector {
   struct State {
     cv::Mat background;   // CV_32F low resolution
     cv::Mat previous;     // CV_8U low resolution
-    std::vector<cv::Point2d> last_tips_px;
-    std::vector<LowResFinger> last_fingers;  // the fingers last frame's tips came from (refined edges)
+    std::vector<LowResFinger> last_fingers;  // the fingers last frame's tips came from (refined edges, last_tip)
   };
   static void CopyState(const State& from, State& to);
   const DetectorStages& Run(const cv::Mat& image, State& state);
