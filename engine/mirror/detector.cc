@@ -338,6 +338,13 @@ std::vector<EdgeLine> CannyLines(const cv::Mat& edges, const cv::Mat& dx, cv::Po
 
 }  // namespace
 
+bool IsSkinColour(const cv::Scalar& m, const DetectorOptions& o) {
+  const double sum = m[0] + m[1] + m[2];
+  if (!(sum > 0)) return false;
+  const double r = m[2] / sum, g = m[1] / sum;
+  return r >= o.min_skin_r && r <= o.max_skin_r && g >= o.min_skin_g && g <= o.max_skin_g;
+}
+
 cv::Mat DownscaleGrey(const cv::Mat& image, int factor) {
   // Grey first: OpenCV's area resize of 8-bit grey by an integer factor has a
   // vectorised path; of BGR it measured six times slower (detector_bench).
@@ -770,6 +777,10 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     if (inset < options_.min_tip_inset_fraction * width_px) continue;
     outcome = WindowOutcome::kBackground;
     if (!st.change.empty() && MeanInside(st.change, fill->mask, roi.tl(), factor_) < options_.min_change_grey) continue;
+    // Shading changes brightness, not chromaticity: the area's mean colour
+    // tells skin from the wood, glass and walls behind it.
+    outcome = WindowOutcome::kNotSkin;
+    if (window.channels() == 3 && !IsSkinColour(cv::mean(window, fill->mask), options_)) continue;
     outcome = WindowOutcome::kLowScore;
     cv::Point2d tip = fill->bottom;
     // The tip point closest to the glass lies r (1 - cos(depression)) above

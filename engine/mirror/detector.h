@@ -58,8 +58,12 @@ struct LowResFinger {
 };
 
 // What became of one high-resolution window (why it gave no tip).
-enum class WindowOutcome { kTooNarrow, kNoArea, kFlatEnd, kBackground, kLowScore, kTip, kCount };
-inline constexpr const char* kWindowOutcomeNames[] = {"too narrow", "no area", "flat end", "background", "low score", "tip"};
+// Whether a mean colour (BGR) has the chromaticity of skin by the
+// detector's min/max_skin_r and _g (normalised r = R/(R+G+B), g likewise).
+bool IsSkinColour(const cv::Scalar& mean_bgr, const DetectorOptions& options);
+
+enum class WindowOutcome { kTooNarrow, kNoArea, kFlatEnd, kBackground, kNotSkin, kLowScore, kTip, kCount };
+inline constexpr const char* kWindowOutcomeNames[] = {"too narrow", "no area", "flat end", "background", "not skin", "low score", "tip"};
 
 struct DetectorStages {
   int factor = 4;

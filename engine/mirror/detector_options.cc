@@ -36,6 +36,10 @@ const DetectorOptionInfo kTable[] = {
     {"max_cap_fraction", "ratio", "A finger ends in a rounded end: a tenth of its width above its lowest point its area spans at most this fraction of its width (a flat end is a background band the corridor cuts)", &O::max_cap_fraction, 0.1, 2},
     {"min_tip_inset_fraction", "ratio", "The tip lies at least this fraction of the finger's width inside its edges (a corner where one edge meets a background band is not a rounded end)", &O::min_tip_inset_fraction, 0, 0.5},
     {"min_change_grey", "grey", "The finger's area differs on average at least this much from the background (it is not the scene behind)", &O::min_change_grey, 0, 128},
+    {"min_skin_r", "r", "The finger's area is skin: its mean normalised red R/(R+G+B) is at least this (colour cameras; 0 and 1: off)", &O::min_skin_r, 0, 1},
+    {"max_skin_r", "r", "... and at most this", &O::max_skin_r, 0, 1},
+    {"min_skin_g", "g", "... and its mean normalised green G/(R+G+B) at least this", &O::min_skin_g, 0, 1},
+    {"max_skin_g", "g", "... and at most this", &O::max_skin_g, 0, 1},
     {"min_finger_width_mm", "mm", "Narrowest finger between its two edges", &O::min_finger_width_mm, 1, 100},
     {"max_finger_width_mm", "mm", "Widest finger between its two edges", &O::max_finger_width_mm, 1, 100},
     {"min_score", "0..1", "Detections below this confidence are dropped", &O::min_score, 0, 1},
@@ -48,6 +52,8 @@ void DetectorOptions::Check() const {
   CheckOptionRanges(*this, DetectorOptionTable());
   if (canny_low_grey > canny_high_grey)
     throw std::invalid_argument("canny_low_grey: must not exceed canny_high_grey");
+  if (min_skin_r > max_skin_r) throw std::invalid_argument("min_skin_r: must not exceed max_skin_r");
+  if (min_skin_g > max_skin_g) throw std::invalid_argument("min_skin_g: must not exceed max_skin_g");
   if (min_finger_width_mm > max_finger_width_mm)
     throw std::invalid_argument("min_finger_width_mm: must not exceed max_finger_width_mm");
 }

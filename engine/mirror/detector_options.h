@@ -47,6 +47,12 @@ struct DetectorOptions {
   double max_cap_fraction = 0.85;      // a tenth of its width above its lowest point a rounded end spans at most this of the finger
   double min_tip_inset_fraction = 0.1; // the tip lies at least this fraction of the finger's width inside its edges
   double min_change_grey = 5;          // the finger's area differs on average this much from the background
+  // Skin: the finger's area's mean normalised chromaticity r = R/(R+G+B),
+  // g = G/(R+G+B) lies in these ranges (colour cameras only). Defaults: r is
+  // the box plot (stretch 1.5) of the UCI skin set's 50,859 skin pixels; g's
+  // box there is narrow (IQR 0.014), so its whiskers at stretch 3.
+  double min_skin_r = 0.36, max_skin_r = 0.60;
+  double min_skin_g = 0.26, max_skin_g = 0.37;
   double min_finger_width_mm = 8;      // a finger's width between its two edges
   double max_finger_width_mm = 26;
   double min_score = 0.35;             // detections below this confidence are dropped

@@ -65,15 +65,16 @@ TEST(CameraDetector, DISABLED_FindsSimulatedFingertips) {
 }
 
 // What the pipeline does reach today, as a floor that catches a regression:
-// on the default simulated session recall 0.64, precision 0.50, median
-// 1.20 px (before the finger's own area found the tip: 0.24, 0.06, 0.86 px).
+// on the default simulated session recall 0.65, precision 0.67, median
+// 1.21 px (before the finger's own area found the tip: 0.24, 0.06, 0.86 px;
+// before the skin gate: 0.64, 0.50, 1.20 px).
 TEST(CameraDetector, HoldsItsMeasuredAccuracyOnTheDefaultSession) {
   const std::string session = (testing::TempDir() / "floor").string();
   sim::WriteMirrorSession(session, sim::MirrorSessionOptions{});
   DetectionScore s = RunSession(session, false);
   std::printf("recall %.3f precision %.3f median %.2f px\n", s.Recall(), s.Precision(), s.MedianErrorPx());
-  EXPECT_GE(s.Recall(), 0.58);
-  EXPECT_GE(s.Precision(), 0.45);
+  EXPECT_GE(s.Recall(), 0.60);
+  EXPECT_GE(s.Precision(), 0.62);
   EXPECT_LE(s.MedianErrorPx(), 1.5);
 }
 

@@ -1,0 +1,47 @@
+// The detector's skin gate (a finger's area must have skin's chromaticity)
+// against real skin: the UCI Skin Segmentation set (shared/data/
+// uci_skin_segmentation, 50,859 skin and 194,198 non-skin pixels of face
+// images). The default ranges come from that set's box plot; here they are
+// held to what they do on it, pixel by pixel (the detector applies them to
+// an area's mean colour, which is steadier than one pixel).
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "engine/mirror/detector.h"
+
+namespace mt::mirror {
+namespace {
+
+TEST(SkinGate, DefaultRangesKeepRealSkinAndRejectMostElse) {
+  std::ifstream in(std::string(MT_SHARED_DATA_DIR) + "/uci_skin_segmentation/Skin_NonSkin.txt");
+  ASSERT_TRUE(in) << "UCI skin data missing";
+  const DetectorOptions o;
+  int b, g, r, label;
+  long skin = 0, skin_kept = 0, other = 0, other_kept = 0;
+  while (in >> b >> g >> r >> label) {
+    const bool kept = IsSkinColour(cv::Scalar(b, g, r), o);
+    if (label == 1) ++skin, skin_kept += kept;
+    else ++other, other_kept += kept;
+  }
+  ASSERT_EQ(skin, 50859);
+  ASSERT_EQ(other, 194198);
+  const double skin_rate = static_cast<double>(skin_kept) / skin, other_rate = static_cast<double>(other_kept) / other;
+  std::printf("skin kept %.5f, non-skin kept %.4f\n", skin_rate, other_rate);
+  EXPECT_GE(skin_rate, 0.999);
+  EXPECT_LE(other_rate, 0.02);
+}
+
+TEST(SkinGate, BlackGreyAndBlueAreNotSkinAndTheGateCanBeOpened) {
+  DetectorOptions o;
+  EXPECT_FALSE(IsSkinColour(cv::Scalar(0, 0, 0), o));
+  EXPECT_FALSE(IsSkinColour(cv::Scalar(120, 120, 120), o));   // r = g = 1/3
+  EXPECT_FALSE(IsSkinColour(cv::Scalar(120, 80, 50), o));     // bluish glass: r 0.20
+  EXPECT_TRUE(IsSkinColour(cv::Scalar(110, 140, 200), o));    // skin: r 0.44, g 0.31
+  o.min_skin_r = o.min_skin_g = 0;
+  o.max_skin_r = o.max_skin_g = 1;
+  EXPECT_TRUE(IsSkinColour(cv::Scalar(120, 120, 120), o));
+}
+
+}  // namespace
+}  // namespace mt::mirror
