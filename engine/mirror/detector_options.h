@@ -46,7 +46,7 @@ struct DetectorOptions {
   double fill_step_grey = 6;           // the finger's own area grows from inside it to neighbours this close in colour
   double max_cap_fraction = 0.85;      // a tenth of its width above its lowest point a rounded end spans at most this of the finger
   double min_tip_inset_fraction = 0.1; // the tip lies at least this fraction of the finger's width inside its edges
-  double min_change_grey = 5;          // the finger's area differs on average this much from the background
+  double min_change_grey = 2.5;        // the finger's area differs on average this much from the background
   // Skin: the finger's area's mean normalised chromaticity r = R/(R+G+B),
   // g = G/(R+G+B) lies in these ranges (colour cameras only). Defaults: r is
   // the box plot (stretch 1.5) of the UCI skin set's 50,859 skin pixels; g's

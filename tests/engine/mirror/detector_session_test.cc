@@ -65,7 +65,7 @@ TEST(CameraDetector, DISABLED_FindsSimulatedFingertips) {
 }
 
 // What the pipeline does reach today, as a floor that catches a regression:
-// on the default simulated session recall 0.65, precision 0.67, median
+// on the default simulated session recall 0.69, precision 0.61, median
 // 1.21 px (before the finger's own area found the tip: 0.24, 0.06, 0.86 px;
 // before the skin gate: 0.64, 0.50, 1.20 px).
 TEST(CameraDetector, HoldsItsMeasuredAccuracyOnTheDefaultSession) {
@@ -73,8 +73,8 @@ TEST(CameraDetector, HoldsItsMeasuredAccuracyOnTheDefaultSession) {
   sim::WriteMirrorSession(session, sim::MirrorSessionOptions{});
   DetectionScore s = RunSession(session, false);
   std::printf("recall %.3f precision %.3f median %.2f px\n", s.Recall(), s.Precision(), s.MedianErrorPx());
-  EXPECT_GE(s.Recall(), 0.60);
-  EXPECT_GE(s.Precision(), 0.62);
+  EXPECT_GE(s.Recall(), 0.64);
+  EXPECT_GE(s.Precision(), 0.57);
   EXPECT_LE(s.MedianErrorPx(), 1.5);
 }
 
