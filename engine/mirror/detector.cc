@@ -239,14 +239,20 @@ int CountValue(const cv::Mat& mask, int row, int value) {
 }  // namespace
 
 std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
-                               const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step) {
+                               const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step,
+                               const DetectorOptions* skin) {
   cv::Mat mask(roi.height + 2, roi.width + 2, CV_8U, cv::Scalar(1));
+  const bool colour = skin && window.channels() == 3;
   for (int y = 0; y < roi.height; ++y) {
     const double gy = y + roi.y;
     const int a = std::max(0, cvCeil(left.X(gy) + 1) - roi.x), b = std::min(roi.width - 1, cvFloor(right.X(gy) - 1) - roi.x);
     const uint8_t* e = edges.ptr<uint8_t>(y);
     uint8_t* m = mask.ptr<uint8_t>(y + 1) + 1;
     for (int x = a; x <= b; ++x) m[x] = e[x] ? 1 : 0;
+    if (!colour) continue;
+    const cv::Vec3b* px = window.ptr<cv::Vec3b>(y);
+    for (int x = a; x <= b; ++x)
+      if (!m[x] && !IsSkinColour(cv::Scalar(px[x][0], px[x][1], px[x][2]), *skin)) m[x] = 1;
   }
   const double ys = y_end - 0.6 * width_px;
   const cv::Point seed(cvRound(0.5 * (left.X(ys) + right.X(ys))) - roi.x, cvRound(ys) - roi.y);
@@ -763,7 +769,8 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     if (width_px < 3) continue;
     // The tip: the lowest point of the finger's own area (FillFinger), if
     // that area ends in a rounded end and is not the scene behind.
-    std::optional<Fill> fill = FillFinger(window, edges, dy, roi, left, right, y_end, width_px, options_.fill_step_grey);
+    std::optional<Fill> fill = FillFinger(window, edges, dy, roi, left, right, y_end, width_px, options_.fill_step_grey,
+                                          options_.skin_area > 0.5 ? &options_ : nullptr);
     WindowOutcome& outcome = st.roi_outcome.back();
     outcome = WindowOutcome::kNoArea;
     if (!fill) continue;
@@ -778,7 +785,8 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     outcome = WindowOutcome::kBackground;
     if (!st.change.empty() && MeanInside(st.change, fill->mask, roi.tl(), factor_) < options_.min_change_grey) continue;
     // Shading changes brightness, not chromaticity: the area's mean colour
-    // tells skin from the wood, glass and walls behind it.
+    // tells skin from the wood, glass and walls behind it (with skin_area
+    // every pixel of it was skin; without, the mean still has to be).
     outcome = WindowOutcome::kNotSkin;
     if (window.channels() == 3 && !IsSkinColour(cv::mean(window, fill->mask), options_)) continue;
     outcome = WindowOutcome::kLowScore;

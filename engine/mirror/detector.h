@@ -102,7 +102,9 @@ struct DetectorStages {
 // vertical Sobel (CV_16S; empty: no sub-pixel step); lines and y_end in
 // full-resolution pixels. nullopt when the seed lies on an edge or
 // outside the window, the area is smaller than 0.3 width^2, or it runs out of
-// the window's lower border (no end seen).
+// the window's lower border (no end seen). With `skin`, a pixel of a BGR
+// window whose chromaticity is not skin's (its min/max_skin_r and _g) is a
+// barrier too: the area does not run on into the glass or the reflection.
 struct Fill {
   cv::Point2d bottom;         // full resolution: mean column of the lowest row; the brightness step below it (sub-pixel)
   double width_fraction = 0;  // of the corridor's width, at the seed row
@@ -110,7 +112,8 @@ struct Fill {
   cv::Mat mask;               // CV_8U, window size, 255 inside
 };
 std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
-                               const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step);
+                               const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step,
+                               const DetectorOptions* skin = nullptr);
 
 class CameraDetector {
  public:

@@ -40,6 +40,7 @@ const DetectorOptionInfo kTable[] = {
     {"max_skin_r", "r", "... and at most this", &O::max_skin_r, 0, 1},
     {"min_skin_g", "g", "... and its mean normalised green G/(R+G+B) at least this", &O::min_skin_g, 0, 1},
     {"max_skin_g", "g", "... and at most this", &O::max_skin_g, 0, 1},
+    {"skin_area", "0/1", "1: the finger's area grows only over pixels of skin's chromaticity (by the ranges above; shading does not stop it, the glass and the reflection's tint do)", &O::skin_area, 0, 1},
     {"min_finger_width_mm", "mm", "Narrowest finger between its two edges", &O::min_finger_width_mm, 1, 100},
     {"max_finger_width_mm", "mm", "Widest finger between its two edges", &O::max_finger_width_mm, 1, 100},
     {"min_score", "0..1", "Detections below this confidence are dropped", &O::min_score, 0, 1},

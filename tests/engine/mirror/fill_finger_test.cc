@@ -104,5 +104,27 @@ TEST(FillFinger, TwoFingersSideBySideEachKeepItsOwnTip) {
   EXPECT_NEAR(b->bottom.y, 67.5, 0.5);
 }
 
+// A skin-coloured finger whose end fades into glass of the same brightness
+// (a soft edge: no Canny edge, and no step between neighbours the fill
+// would stop at): grown by colour alone the area runs on to the window's
+// border; with the skin barrier it ends where the colour stops being skin's.
+TEST(FillFinger, TheSkinBarrierStopsTheAreaWhereASoftEdgeFadesIntoTheGlass) {
+  Window w;
+  w.image.setTo(cv::Scalar(160, 145, 120));  // bluish grey, about the finger's brightness
+  cv::rectangle(w.image, cv::Point(38, 0), cv::Point(62, 78), cv::Scalar(110, 140, 200), cv::FILLED);
+  cv::circle(w.image, cv::Point(50, 78), 12, cv::Scalar(110, 140, 200), cv::FILLED, cv::LINE_8);
+  cv::GaussianBlur(w.image, w.image, cv::Size(0, 0), 8);
+  w.Finish();
+  const cv::Rect roi(0, 0, 100, 120);
+  auto plain = FillFinger(w.image, w.edges, w.dy, roi, Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25, 6);
+  EXPECT_FALSE(plain) << "the area ended at y " << plain->bottom.y;
+  const DetectorOptions skin;
+  auto fill = FillFinger(w.image, w.edges, w.dy, roi, Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25, 6, &skin);
+  ASSERT_TRUE(fill);
+  EXPECT_NEAR(fill->bottom.x, 50, 2.0);
+  EXPECT_NEAR(fill->bottom.y, 90, 6.0);
+  EXPECT_LT(fill->cap_fraction, 0.85);  // still a rounded end
+}
+
 }  // namespace
 }  // namespace mt::mirror
