@@ -250,9 +250,15 @@ std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::M
     uint8_t* m = mask.ptr<uint8_t>(y + 1) + 1;
     for (int x = a; x <= b; ++x) m[x] = e[x] ? 1 : 0;
     if (!colour) continue;
+    // IsSkinColour per pixel without the divisions: r = R/S >= min_r <=> R >= min_r S
+    const float r0 = static_cast<float>(skin->min_skin_r), r1 = static_cast<float>(skin->max_skin_r);
+    const float g0 = static_cast<float>(skin->min_skin_g), g1 = static_cast<float>(skin->max_skin_g);
     const cv::Vec3b* px = window.ptr<cv::Vec3b>(y);
-    for (int x = a; x <= b; ++x)
-      if (!m[x] && !IsSkinColour(cv::Scalar(px[x][0], px[x][1], px[x][2]), *skin)) m[x] = 1;
+    for (int x = a; x <= b; ++x) {
+      if (m[x]) continue;
+      const float sum = static_cast<float>(px[x][0] + px[x][1] + px[x][2]), gc = px[x][1], rc = px[x][2];
+      if (!(sum > 0 && rc >= r0 * sum && rc <= r1 * sum && gc >= g0 * sum && gc <= g1 * sum)) m[x] = 1;
+    }
   }
   const double ys = y_end - 0.6 * width_px;
   const cv::Point seed(cvRound(0.5 * (left.X(ys) + right.X(ys))) - roi.x, cvRound(ys) - roi.y);
