@@ -142,6 +142,40 @@ int FloodInto(cv::Mat& window, cv::Mat& mask, cv::Point seed, double step, int v
                        4 | cv::FLOODFILL_MASK_ONLY | (value << 8));
 }
 
+// Chromaticity distance (max over channels) and brightness ratio of two mean colours.
+void CompareColours(const cv::Scalar& a, const cv::Scalar& b, int channels, double* chroma, double* ratio) {
+  const double sa = a[0] + a[1] + a[2] + 1e-9, sb = b[0] + b[1] + b[2] + 1e-9;
+  *ratio = sb / sa;
+  *chroma = 0;
+  if (channels == 3)
+    for (int c = 0; c < 3; ++c) *chroma = std::max(*chroma, std::abs(a[c] / sa - b[c] / sb));
+}
+
+// Shading and highlights draw edges along and across a finger that split its
+// area: the parts next to the area (across an edge a pixel or two wide) of
+// the body's chromaticity (within max_chroma), which end inside the window,
+// join it. The others stay barriers.
+void MergeSameColourParts(cv::Mat& window, cv::Mat& mask, const cv::Rect& roi, double step, double max_chroma, cv::Rect& box) {
+  cv::Mat inside = mask(Inner(roi));
+  const cv::Scalar body = cv::mean(window, inside == 255);
+  cv::Mat near;
+  cv::dilate(inside == 255, near, cv::Mat(), cv::Point(-1, -1), 2);
+  int merged = 0;
+  for (int y = 0; y < roi.height && merged < 6; ++y) {
+    const uint8_t* n = near.ptr<uint8_t>(y);
+    for (int x = 0; x < roi.width && merged < 6; ++x) {
+      if (!n[x] || inside.at<uint8_t>(y, x) != 0) continue;
+      cv::Rect part;
+      FloodInto(window, mask, cv::Point(x, y), step, 128, &part);
+      double chroma, ratio;
+      CompareColours(body, cv::mean(window, inside == 128), window.channels(), &chroma, &ratio);
+      const bool same = part.y + part.height < roi.height - 1 && chroma <= max_chroma && ratio > 0.35 && ratio < 1.5;
+      inside.setTo(same ? 255 : 2, inside == 128);
+      if (same) box |= part, ++merged;
+    }
+  }
+}
+
 // The rounded end is often shaded apart from the body (it turns away from
 // the light), and Canny marks that across the finger. Grows on past such an
 // edge (up to twice) when what lies below it is small, ends inside the
@@ -240,7 +274,7 @@ int CountValue(const cv::Mat& mask, int row, int value) {
 
 std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
                                const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step,
-                               const DetectorOptions* skin) {
+                               const DetectorOptions* skin, double merge_chroma) {
   cv::Mat mask(roi.height + 2, roi.width + 2, CV_8U, cv::Scalar(1));
   const bool colour = skin && window.channels() == 3;
   for (int y = 0; y < roi.height; ++y) {
@@ -267,6 +301,7 @@ std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::M
   cv::Rect box;
   const int area = FloodInto(window, mask, seed, step, 255, &box);
   if (area < 0.3 * width_px * width_px || box.y + box.height >= roi.height - 1) return std::nullopt;
+  if (merge_chroma > 0) MergeSameColourParts(window, mask, roi, step, merge_chroma, box);
   GrowPastShadingEdge(window, mask, roi, width_px, step, box);
   const bool waist = CutAtWaist(mask, roi, seed.y + cvRound(0.3 * width_px), width_px, box);
   const int bottom_row = box.y + box.height - 1;
@@ -776,7 +811,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     // The tip: the lowest point of the finger's own area (FillFinger), if
     // that area ends in a rounded end and is not the scene behind.
     std::optional<Fill> fill = FillFinger(window, edges, dy, roi, left, right, y_end, width_px, options_.fill_step_grey,
-                                          options_.skin_area > 0.5 ? &options_ : nullptr);
+                                          options_.skin_area > 0.5 ? &options_ : nullptr, options_.merge_chroma);
     WindowOutcome& outcome = st.roi_outcome.back();
     outcome = WindowOutcome::kNoArea;
     if (!fill) continue;

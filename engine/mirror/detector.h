@@ -105,6 +105,9 @@ struct DetectorStages {
 // the window's lower border (no end seen). With `skin`, a pixel of a BGR
 // window whose chromaticity is not skin's (its min/max_skin_r and _g) is a
 // barrier too: the area does not run on into the glass or the reflection.
+// With merge_chroma > 0, the parts next to the area across a thin edge
+// (shading, a highlight) whose mean chromaticity is within merge_chroma of
+// the area's join it.
 struct Fill {
   cv::Point2d bottom;         // full resolution: mean column of the lowest row; the brightness step below it (sub-pixel)
   double width_fraction = 0;  // of the corridor's width, at the seed row
@@ -113,7 +116,7 @@ struct Fill {
 };
 std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
                                const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step,
-                               const DetectorOptions* skin = nullptr);
+                               const DetectorOptions* skin = nullptr, double merge_chroma = 0);
 
 class CameraDetector {
  public:

@@ -126,5 +126,32 @@ TEST(FillFinger, TheSkinBarrierStopsTheAreaWhereASoftEdgeFadesIntoTheGlass) {
   EXPECT_LT(fill->cap_fraction, 0.85);  // still a rounded end
 }
 
+// A shading edge along the finger, crossing to its far side (the part turned
+// away from the light is darker, of the same chromaticity): the long part
+// split off, which holds the rounded end, joins the body, and the tip is the
+// end's lowest point, not the corner where the shading edge meets the side.
+TEST(FillFinger, APartSplitOffByShadingJoinsTheArea) {
+  Window w;
+  const cv::Scalar skin(110, 140, 200);
+  cv::rectangle(w.image, cv::Point(38, 0), cv::Point(62, 78), skin, cv::FILLED);
+  cv::circle(w.image, cv::Point(50, 78), 12, skin, cv::FILLED, cv::LINE_8);
+  for (int y = 0; y < w.image.rows; ++y)
+    for (int x = 38; x <= 62; ++x) {
+      cv::Vec3b& p = w.image.at<cv::Vec3b>(y, x);
+      if (x < 35 + 0.25 * y && p[2] == 200) p = cv::Vec3b(66, 84, 120);  // skin x 0.6
+    }
+  w.Finish();
+  const cv::Rect roi(0, 0, 100, 120);
+  const DetectorOptions skin_ranges;
+  auto split = FillFinger(w.image, w.edges, w.dy, roi, Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25, 6, &skin_ranges, 0);
+  ASSERT_TRUE(split);
+  EXPECT_GT(cv::norm(split->bottom - cv::Point2d(50, 90.5)), 5.0) << "the shading edge did not split the area";
+  auto merged =
+      FillFinger(w.image, w.edges, w.dy, roi, Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25, 6, &skin_ranges, 0.01);
+  ASSERT_TRUE(merged);
+  EXPECT_NEAR(merged->bottom.x, 50, 1.5);
+  EXPECT_NEAR(merged->bottom.y, 90.5, 1.0);
+}
+
 }  // namespace
 }  // namespace mt::mirror
