@@ -160,17 +160,27 @@ void MergeSameColourParts(cv::Mat& window, cv::Mat& mask, const cv::Rect& roi, d
   const cv::Scalar body = cv::mean(window, inside == 255);
   cv::Mat near;
   cv::dilate(inside == 255, near, cv::Mat(), cv::Point(-1, -1), 2);
-  int merged = 0;
-  for (int y = 0; y < roi.height && merged < 6; ++y) {
+  // Each try is one flood fill; the mean and the relabelling stay inside its box.
+  int merged = 0, tries = 0;
+  // at most 64 tries (a bound on the time); a part under 4 pixels is a
+  // speck between edges, not a part of the finger (joined, they let the
+  // area through the outline)
+  constexpr int kTries = 64, kMinArea = 4;
+  for (int y = 0; y < roi.height && merged < 6 && tries < kTries; ++y) {
     const uint8_t* n = near.ptr<uint8_t>(y);
-    for (int x = 0; x < roi.width && merged < 6; ++x) {
+    for (int x = 0; x < roi.width && merged < 6 && tries < kTries; ++x) {
       if (!n[x] || inside.at<uint8_t>(y, x) != 0) continue;
       cv::Rect part;
-      FloodInto(window, mask, cv::Point(x, y), step, 128, &part);
-      double chroma, ratio;
-      CompareColours(body, cv::mean(window, inside == 128), window.channels(), &chroma, &ratio);
-      const bool same = part.y + part.height < roi.height - 1 && chroma <= max_chroma && ratio > 0.35 && ratio < 1.5;
-      inside.setTo(same ? 255 : 2, inside == 128);
+      const int area = FloodInto(window, mask, cv::Point(x, y), step, 128, &part);
+      ++tries;
+      cv::Mat part_mask = inside(part), tried = part_mask == 128;
+      bool same = area >= kMinArea && part.y + part.height < roi.height - 1;
+      if (same) {
+        double chroma, ratio;
+        CompareColours(body, cv::mean(window(part), tried), window.channels(), &chroma, &ratio);
+        same = chroma <= max_chroma && ratio > 0.35 && ratio < 1.5;
+      }
+      part_mask.setTo(same ? 255 : 2, tried);
       if (same) box |= part, ++merged;
     }
   }
@@ -672,6 +682,30 @@ void CameraDetector::LowResLines() {
       finger.width_px = finger.right.X(y_end) - finger.left.X(y_end);
       finger.unreflected = true;
       add_window(finger, y_end + 1.5 * finger.width_px);
+    }
+    // One unpaired edge over the display with no partner (a finger at the
+    // image's border, or whose other side matches the background): a finger
+    // of typical width on either side of it; skin decides which.
+    const double typical = 0.5 * (options_.min_finger_width_mm + options_.max_finger_width_mm);
+    for (int i = 0; i < nl && options_.lone_edge_windows > 0.5; ++i) {
+      const EdgeLine& la = st.low_joined[i];
+      if (in_pair[i] || line_used[i] || (la.y1 - la.y0) * f < min_len) continue;
+      const cv::Point2d end(la.X(la.y1) * f + o, la.y1 * f + o);
+      const auto g0 = geometry->GlassPoint(end);
+      if (!g0) continue;
+      const double width_px = typical * geometry->PxPerMm(*g0);
+      const auto g = geometry->GlassPoint(end + cv::Point2d(0, width_px));
+      if (!g || !geometry->display().Contains(g->x, g->y, options_.display_margin_mm)) continue;
+      if (std::abs(la.AngleDeg() - geometry->MirrorDirectionDegFast(end)) > options_.max_slope_deg) continue;
+      const EdgeLine edge = Scaled(la, f);
+      for (int side = -1; side <= 1; side += 2) {
+        LowResFinger finger;
+        finger.width_px = width_px;
+        finger.left = finger.right = edge;
+        (side < 0 ? finger.left : finger.right).b += side * width_px;
+        finger.single_edge = finger.unreflected = true;
+        add_window(finger, end.y + 1.5 * width_px);
+      }
     }
   }
   // A finger whose other edge is lost against the background: one paired

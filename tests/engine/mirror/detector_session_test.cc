@@ -65,16 +65,16 @@ TEST(CameraDetector, DISABLED_FindsSimulatedFingertips) {
 }
 
 // What the pipeline does reach today, as a floor that catches a regression:
-// on the default simulated session recall 0.75, precision 0.70, median
-// 1.19 px (before the finger's own area found the tip: 0.24, 0.06, 0.86 px;
+// on the default simulated session recall 0.86, precision 0.61, median
+// 1.12 px (0.75, 0.70, 1.19 px without lone_edge_windows) (before the finger's own area found the tip: 0.24, 0.06, 0.86 px;
 // before it had to be skin: 0.64, 0.50, 1.20 px).
 TEST(CameraDetector, HoldsItsMeasuredAccuracyOnTheDefaultSession) {
   const std::string session = (testing::TempDir() / "floor").string();
   sim::WriteMirrorSession(session, sim::MirrorSessionOptions{});
   DetectionScore s = RunSession(session, false);
   std::printf("recall %.3f precision %.3f median %.2f px\n", s.Recall(), s.Precision(), s.MedianErrorPx());
-  EXPECT_GE(s.Recall(), 0.70);
-  EXPECT_GE(s.Precision(), 0.66);
+  EXPECT_GE(s.Recall(), 0.80);
+  EXPECT_GE(s.Precision(), 0.57);
   EXPECT_LE(s.MedianErrorPx(), 1.5);
 }
 
