@@ -10,7 +10,7 @@ namespace mt::track {
 void TrackerOptions::Check() const {
   if (!(touch_mm >= 0) || !(hysteresis_mm >= 0) || !(gate_mm > 0) || max_missed_frames < 0 || report_missed_frames < 0 ||
       confirm_frames < 1 || !(min_separation_mm >= 0) ||
-      !(smoothing > 0 && smoothing <= 1))
+      !(smoothing > 0 && smoothing <= 1) || !(coast_decay >= 0 && coast_decay <= 1))
     throw std::invalid_argument("tracker options out of range");
 }
 
@@ -56,12 +56,15 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
   for (int t = 0; t < nt; ++t)
     for (int m = 0; m < nm; ++m) {
       double d = cv::norm(cv::Vec3d(meas[m].point_in_display - pred[t]));
+      const double distance = d;
       if (meas[m].direction && tracks_[t].tip.has_direction) {
         double yaw, pitch;
         DirectionAngles(*meas[m].direction, &yaw, &pitch);
         d += options_.angle_weight_mm_per_deg * std::min(90.0, AngleDiff(yaw, tracks_[t].tip.yaw_deg));
       }
-      if (d <= options_.gate_mm) cost[t][m] = d;
+      // The gate is on position alone: the direction only ranks candidates
+      // (image yaw is noisy and sometimes flips; as a veto it broke tracks).
+      if (distance <= options_.gate_mm) cost[t][m] = d;
     }
   // Optimal assignment (few tracks: exhaustive with pruning) maximising
   // pairs, then minimising total cost.
@@ -98,8 +101,10 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     Track& tr = tracks_[t];
     const double dt = std::max(1e-6, time_s - tr.last_time_s);
     if (best[t] < 0) {
-      // Bridge the gap by prediction.
+      // Bridge the gap by prediction, slowing down: a finger that vanished
+      // has more often stopped (resting, hidden) than flown on.
       tr.tip.position = pred[t];
+      tr.tip.velocity_mm_s *= options_.coast_decay;
       tr.tip.predicted = true;
       ++tr.tip.missed_frames;
       tr.last_time_s = time_s;

@@ -57,5 +57,41 @@ TEST(FingertipTracker, TipsAFingerApartStayTwo) {
   EXPECT_NE(out[0].id, out[1].id);
 }
 
+// A finger moving at 300 mm/s stops while hidden for ten frames and shows
+// again where it stopped: the prediction slows down while it is not seen,
+// so it is the same track (without the slowing down the prediction would
+// have flown on 100 mm and the finger come back as a new id).
+std::set<int> StopWhileHidden(TrackerOptions options) {
+  FingertipTracker tracker(options);
+  std::set<int> ids;
+  double x = 100;
+  for (int f = 0; f < 40; ++f) {
+    if (f < 15) x += 10;  // 10 mm a frame at 30 frames/s
+    std::vector<stereo::Fingertip3d> m;
+    if (f < 15 || f >= 25) m.push_back(Tip(x, 80, 5, 0));
+    for (const auto& t : tracker.Update(f / 30.0, m)) ids.insert(t.id);
+  }
+  return ids;
+}
+
+TEST(FingertipTracker, AFingerThatStopsWhileHiddenKeepsItsId) {
+  EXPECT_EQ(StopWhileHidden({}).size(), 1u);
+  TrackerOptions flying;
+  flying.coast_decay = 1;
+  EXPECT_EQ(StopWhileHidden(flying).size(), 2u);
+}
+
+// The direction the cameras read can flip (a finger seen end on): it ranks
+// candidates but does not veto the only one.
+TEST(FingertipTracker, AFlippedDirectionDoesNotBreakTheTrack) {
+  FingertipTracker tracker;
+  std::set<int> ids;
+  for (int f = 0; f < 30; ++f) {
+    const double yaw = (f / 5) % 2 ? 170 : -10;  // flips every five frames
+    for (const auto& t : tracker.Update(f / 30.0, {Tip(100 + 2 * f, 80, 5, yaw)})) ids.insert(t.id);
+  }
+  EXPECT_EQ(ids.size(), 1u);
+}
+
 }  // namespace
 }  // namespace mt::track
