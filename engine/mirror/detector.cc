@@ -218,12 +218,8 @@ void GrowPastShadingEdge(cv::Mat& window, cv::Mat& mask, const cv::Rect& roi, do
                 more_area <= 1.5 * width_px * width_px;
     cv::Mat inside = mask(Inner(roi));
     if (same) {
-      const cv::Scalar body = cv::mean(window, inside == 255), end = cv::mean(window, inside == 128);
-      const double sb = body[0] + body[1] + body[2] + 1e-9, se = end[0] + end[1] + end[2] + 1e-9;
-      const double ratio = se / sb;
-      double chroma = 0;
-      if (window.channels() == 3)
-        for (int c = 0; c < 3; ++c) chroma = std::max(chroma, std::abs(body[c] / sb - end[c] / se));
+      double chroma, ratio;
+      CompareColours(cv::mean(window, inside == 255), cv::mean(window, inside == 128), window.channels(), &chroma, &ratio);
       same = chroma < 0.04 && ratio > 0.35 && ratio < 1.5;
     }
     inside.setTo(same ? 255 : 2, inside == 128);  // a rejected try stays a barrier
