@@ -290,15 +290,9 @@ std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::M
     uint8_t* m = mask.ptr<uint8_t>(y + 1) + 1;
     for (int x = a; x <= b; ++x) m[x] = e[x] ? 1 : 0;
     if (!colour) continue;
-    // IsSkinColour per pixel without the divisions: r = R/S >= min_r <=> R >= min_r S
-    const float r0 = static_cast<float>(skin->min_skin_r), r1 = static_cast<float>(skin->max_skin_r);
-    const float g0 = static_cast<float>(skin->min_skin_g), g1 = static_cast<float>(skin->max_skin_g);
     const cv::Vec3b* px = window.ptr<cv::Vec3b>(y);
-    for (int x = a; x <= b; ++x) {
-      if (m[x]) continue;
-      const float sum = static_cast<float>(px[x][0] + px[x][1] + px[x][2]), gc = px[x][1], rc = px[x][2];
-      if (!(sum > 0 && rc >= r0 * sum && rc <= r1 * sum && gc >= g0 * sum && gc <= g1 * sum)) m[x] = 1;
-    }
+    for (int x = a; x <= b; ++x)
+      if (!m[x] && !IsSkinColour<float>(px[x][0], px[x][1], px[x][2], *skin)) m[x] = 1;
   }
   const double ys = y_end - 0.6 * width_px;
   const cv::Point seed(cvRound(0.5 * (left.X(ys) + right.X(ys))) - roi.x, cvRound(ys) - roi.y);
@@ -390,13 +384,6 @@ std::vector<EdgeLine> CannyLines(const cv::Mat& edges, const cv::Mat& dx, cv::Po
 }
 
 }  // namespace
-
-bool IsSkinColour(const cv::Scalar& m, const DetectorOptions& o) {
-  const double sum = m[0] + m[1] + m[2];
-  if (!(sum > 0)) return false;
-  const double r = m[2] / sum, g = m[1] / sum;
-  return r >= o.min_skin_r && r <= o.max_skin_r && g >= o.min_skin_g && g <= o.max_skin_g;
-}
 
 cv::Mat DownscaleGrey(const cv::Mat& image, int factor) {
   // Grey first: OpenCV's area resize of 8-bit grey by an integer factor has a
@@ -631,6 +618,7 @@ void CameraDetector::LowResLines() {
     finger.width_px = finger.right.X(y_end) - finger.left.X(y_end);
     add_window(finger, std::max(pa.reflection_end_px.y, pb.reflection_end_px.y));
   }
+  const double typical_mm = 0.5 * (options_.min_finger_width_mm + options_.max_finger_width_mm);
   // Fingers whose reflection the pairing missed (the reflection's edges too
   // dim at low resolution, or cut by the interest mask): two unpaired edges
   // a finger's width apart, leaning alike, ending at about the same row,
@@ -682,14 +670,13 @@ void CameraDetector::LowResLines() {
     // One unpaired edge over the display with no partner (a finger at the
     // image's border, or whose other side matches the background): a finger
     // of typical width on either side of it; skin decides which.
-    const double typical = 0.5 * (options_.min_finger_width_mm + options_.max_finger_width_mm);
     for (int i = 0; i < nl && options_.lone_edge_windows > 0.5; ++i) {
       const EdgeLine& la = st.low_joined[i];
       if (in_pair[i] || line_used[i] || (la.y1 - la.y0) * f < min_len) continue;
       const cv::Point2d end(la.X(la.y1) * f + o, la.y1 * f + o);
       const auto g0 = geometry->GlassPoint(end);
       if (!g0) continue;
-      const double width_px = typical * geometry->PxPerMm(*g0);
+      const double width_px = typical_mm * geometry->PxPerMm(*g0);
       const auto g = geometry->GlassPoint(end + cv::Point2d(0, width_px));
       if (!g || !geometry->display().Contains(g->x, g->y, options_.display_margin_mm)) continue;
       if (std::abs(la.AngleDeg() - geometry->MirrorDirectionDegFast(end)) > options_.max_slope_deg) continue;
@@ -707,7 +694,6 @@ void CameraDetector::LowResLines() {
   // A finger whose other edge is lost against the background: one paired
   // edge, the finger of typical width on either side of it; the
   // high-resolution pass keeps the side where it finds the rounded end.
-  const double typical_mm = 0.5 * (options_.min_finger_width_mm + options_.max_finger_width_mm);
   for (int i = 0; i < np && options_.single_edge_windows > 0.5; ++i) {
     if (used[i]) continue;
     const ReflectionPair& p = st.low_pairs[i];
@@ -856,10 +842,12 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     outcome = WindowOutcome::kBackground;
     if (!st.change.empty() && MeanInside(st.change, fill->mask, roi.tl(), factor_) < options_.min_change_grey) continue;
     // Shading changes brightness, not chromaticity: the area's mean colour
-    // tells skin from the wood, glass and walls behind it (with skin_area
-    // every pixel of it was skin; without, the mean still has to be).
+    // tells skin from the wood, glass and walls behind it. With skin_area
+    // every pixel of the area is skin, and so is their mean (its r and g are
+    // averages of the pixels'): only without it is the mean tested.
     outcome = WindowOutcome::kNotSkin;
-    if (window.channels() == 3 && !IsSkinColour(cv::mean(window, fill->mask), options_)) continue;
+    if (window.channels() == 3 && options_.skin_area <= 0.5 && !IsSkinColour(cv::mean(window, fill->mask), options_))
+      continue;
     outcome = WindowOutcome::kLowScore;
     cv::Point2d tip = fill->bottom;
     // The tip point closest to the glass lies r (1 - cos(depression)) above

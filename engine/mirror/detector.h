@@ -57,11 +57,19 @@ struct LowResFinger {
   cv::Rect roi;                          // its high-resolution window
 };
 
-// What became of one high-resolution window (why it gave no tip).
-// Whether a mean colour (BGR) has the chromaticity of skin by the
-// detector's min/max_skin_r and _g (normalised r = R/(R+G+B), g likewise).
-bool IsSkinColour(const cv::Scalar& mean_bgr, const DetectorOptions& options);
+// Whether a colour (B, G, R; a pixel or a mean) has the chromaticity of skin
+// by the detector's min/max_skin_r and _g (normalised r = R/(R+G+B), g
+// likewise), compared without dividing: r >= min_r <=> R >= min_r (R+G+B).
+// T = float for pixels (the detector's inner loop), double for means.
+template <class T>
+inline bool IsSkinColour(T b, T g, T r, const DetectorOptions& o) {
+  const T sum = b + g + r;
+  return sum > 0 && r >= static_cast<T>(o.min_skin_r) * sum && r <= static_cast<T>(o.max_skin_r) * sum &&
+         g >= static_cast<T>(o.min_skin_g) * sum && g <= static_cast<T>(o.max_skin_g) * sum;
+}
+inline bool IsSkinColour(const cv::Scalar& bgr, const DetectorOptions& o) { return IsSkinColour(bgr[0], bgr[1], bgr[2], o); }
 
+// What became of one high-resolution window (why it gave no tip).
 enum class WindowOutcome { kTooNarrow, kNoArea, kFlatEnd, kBackground, kNotSkin, kLowScore, kTip, kCount };
 inline constexpr const char* kWindowOutcomeNames[] = {"too narrow", "no area", "flat end", "background", "not skin", "low score", "tip"};
 

@@ -24,7 +24,7 @@ const DetectorOptionInfo kTable[] = {
     {"display_margin_mm", "mm", "A finger's foot on the glass may lie this far outside the display", &O::display_margin_mm, 0, 200},
     {"single_edge_windows", "0/1", "1: a paired edge without a partner a finger's width away is tried as a finger of typical width on either side of it", &O::single_edge_windows, 0, 1},
     {"unreflected_windows", "0/1", "1: two edges a finger's width apart, over the display, get a window even when their reflections were not found (dim glass)", &O::unreflected_windows, 0, 1},
-    {"lone_edge_windows", "0/1", "1: an edge without reflection or partner whose lower end is over the display (a finger at the image's border, or whose other side matches the background) is tried as a finger of typical width on either side of it", &O::lone_edge_windows, 0, 1},
+    {"lone_edge_windows", "0/1", "1: an edge without reflection or partner whose lower end is over the display (a finger at the image's border, or whose other side matches the background) is tried as a finger of typical width on either side of it (with unreflected_windows, whose edge search it extends)", &O::lone_edge_windows, 0, 1},
     {"curve_end_windows", "0/1", "1: fingers whose sides were not paired get a window at each rounded lower end of a low-resolution Canny curve that is a fingertip's width", &O::curve_end_windows, 0, 1},
     {"track_frames", "frames", "Last frame's fingers get their window again: for at most this many frames in a row in which no other window found them (0: off)", &O::track_frames, 0, 30},
     {"track_move_fraction", "ratio", "... and such a window's tip must lie within this fraction of the finger's width of last frame's", &O::track_move_fraction, 0, 3},
