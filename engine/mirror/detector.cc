@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace mt::mirror {
@@ -280,19 +281,20 @@ int CountValue(const cv::Mat& mask, int row, int value) {
 
 std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
                                const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step,
-                               const DetectorOptions* skin, double merge_chroma) {
+                               const cv::Mat& skin, double merge_chroma) {
+  CV_Assert(skin.empty() || (skin.type() == CV_8U && skin.size() == window.size()));
   cv::Mat mask(roi.height + 2, roi.width + 2, CV_8U, cv::Scalar(1));
-  const bool colour = skin && window.channels() == 3;
   for (int y = 0; y < roi.height; ++y) {
     const double gy = y + roi.y;
     const int a = std::max(0, cvCeil(left.X(gy) + 1) - roi.x), b = std::min(roi.width - 1, cvFloor(right.X(gy) - 1) - roi.x);
     const uint8_t* e = edges.ptr<uint8_t>(y);
     uint8_t* m = mask.ptr<uint8_t>(y + 1) + 1;
-    for (int x = a; x <= b; ++x) m[x] = e[x] ? 1 : 0;
-    if (!colour) continue;
-    const cv::Vec3b* px = window.ptr<cv::Vec3b>(y);
-    for (int x = a; x <= b; ++x)
-      if (!m[x] && !IsSkinColour<float>(px[x][0], px[x][1], px[x][2], *skin)) m[x] = 1;
+    if (skin.empty()) {
+      for (int x = a; x <= b; ++x) m[x] = e[x] ? 1 : 0;
+    } else {
+      const uint8_t* s = skin.ptr<uint8_t>(y);
+      for (int x = a; x <= b; ++x) m[x] = (e[x] | (s[x] ^ 255)) ? 1 : 0;
+    }
   }
   const double ys = y_end - 0.6 * width_px;
   const cv::Point seed(cvRound(0.5 * (left.X(ys) + right.X(ys))) - roi.x, cvRound(ys) - roi.y);
@@ -325,6 +327,52 @@ std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::M
   return fill;
 }
 
+void SkinMask(const cv::Mat& bgr, const DetectorOptions& o, cv::Mat& out) {
+  CV_Assert(bgr.type() == CV_8UC3);
+  out.create(bgr.size(), CV_8U);
+  const float min_r = static_cast<float>(o.min_skin_r), max_r = static_cast<float>(o.max_skin_r);
+  const float min_g = static_cast<float>(o.min_skin_g), max_g = static_cast<float>(o.max_skin_g);
+  for (int y = 0; y < bgr.rows; ++y) {
+    const uint8_t* p = bgr.ptr<uint8_t>(y);
+    uint8_t* m = out.ptr<uint8_t>(y);
+    int x = 0;
+#if CV_SIMD128
+    // 16 pixels at a time, in the same float arithmetic as IsSkinColour<float>
+    // (sums of 8-bit values are exact; products and comparisons are IEEE's),
+    // so the mask is the scalar test's bit for bit.
+    const cv::v_float32x4 v_min_r = cv::v_setall_f32(min_r), v_max_r = cv::v_setall_f32(max_r);
+    const cv::v_float32x4 v_min_g = cv::v_setall_f32(min_g), v_max_g = cv::v_setall_f32(max_g);
+    const cv::v_float32x4 zero = cv::v_setzero_f32();
+    for (; x + 16 <= bgr.cols; x += 16) {
+      cv::v_uint8x16 b8, g8, r8;
+      cv::v_load_deinterleave(p + 3 * x, b8, g8, r8);
+      cv::v_uint16x8 b16[2], g16[2], r16[2];
+      cv::v_expand(b8, b16[0], b16[1]);
+      cv::v_expand(g8, g16[0], g16[1]);
+      cv::v_expand(r8, r16[0], r16[1]);
+      cv::v_uint32x4 skin[4];
+      for (int h = 0; h < 2; ++h) {
+        cv::v_uint32x4 b32[2], g32[2], r32[2];
+        cv::v_expand(b16[h], b32[0], b32[1]);
+        cv::v_expand(g16[h], g32[0], g32[1]);
+        cv::v_expand(r16[h], r32[0], r32[1]);
+        for (int k = 0; k < 2; ++k) {
+          const cv::v_float32x4 b = cv::v_cvt_f32(cv::v_reinterpret_as_s32(b32[k]));
+          const cv::v_float32x4 g = cv::v_cvt_f32(cv::v_reinterpret_as_s32(g32[k]));
+          const cv::v_float32x4 r = cv::v_cvt_f32(cv::v_reinterpret_as_s32(r32[k]));
+          const cv::v_float32x4 sum = b + g + r;
+          const cv::v_float32x4 ok = (sum > zero) & (r >= v_min_r * sum) & (r <= v_max_r * sum) & (g >= v_min_g * sum) &
+                                     (g <= v_max_g * sum);
+          skin[2 * h + k] = cv::v_reinterpret_as_u32(ok);
+        }
+      }
+      cv::v_store(m + x, cv::v_pack_b(skin[0], skin[1], skin[2], skin[3]));
+    }
+#endif
+    for (; x < bgr.cols; ++x) m[x] = IsSkinColour<float>(p[3 * x], p[3 * x + 1], p[3 * x + 2], o) ? 255 : 0;
+  }
+}
+
 namespace {
 
 // Median of |v| over a CV_16S image, from a histogram of every fourth pixel
@@ -355,15 +403,17 @@ double MeanInside(const cv::Mat& low, const cv::Mat& mask, cv::Point origin, int
   return n ? sum / n : 0.0;
 }
 
-// Sobel gradients and Canny of an 8-bit image (grey or BGR).
-void GradientsAndCanny(const cv::Mat& image, double low, double high, cv::Mat& dx, cv::Mat& dy, cv::Mat& edges) {
-  cv::Mat grey;
+// Sobel gradients and Canny of an 8-bit image (grey or BGR); grey is where a
+// BGR image's grey goes (outputs of the right size are written in place).
+void GradientsAndCanny(const cv::Mat& image, double low, double high, cv::Mat& grey, cv::Mat& dx, cv::Mat& dy,
+                       cv::Mat& edges) {
   if (image.channels() == 3)
     cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
   else
     grey = image;
-  cv::Sobel(grey, dx, CV_16S, 1, 0, 3);
-  cv::Sobel(grey, dy, CV_16S, 0, 1, 3);
+  // Isolated: grey may be a view of a larger buffer; what lies outside it is not this image.
+  cv::Sobel(grey, dx, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
+  cv::Sobel(grey, dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
   cv::Canny(dx, dy, edges, low, high);
 }
 
@@ -375,7 +425,7 @@ std::vector<EdgeLine> CannyLines(const cv::Mat& edges, const cv::Mat& dx, cv::Po
   cv::Mat sign(edges.size(), CV_8S, cv::Scalar(0));
   sign.setTo(1, edges);  // unsigned: the background behind a finger changes brightness along it
   std::vector<EdgeLine> out;
-  for (const auto& l : JoinBrokenLines(FitLines(GrowVerticalRegions(sign, cv::abs(dx), lo.min_rows), lo), jo)) {
+  for (const auto& l : JoinBrokenLines(FitLines(GrowVerticalRegions(sign, dx, lo.min_rows), lo), jo)) {
     EdgeLine s = Shifted(l, origin.x, origin.y);
     const double md = geometry ? geometry->MirrorDirectionDegFast(s.Bottom()) : 0.0;
     if (std::abs(s.AngleDeg() - md) <= max_slope_deg) out.push_back(s);
@@ -385,19 +435,29 @@ std::vector<EdgeLine> CannyLines(const cv::Mat& edges, const cv::Mat& dx, cv::Po
 
 }  // namespace
 
-cv::Mat DownscaleGrey(const cv::Mat& image, int factor) {
+namespace {
+
+// DownscaleGrey with the full-resolution grey in `grey` (reused between frames).
+cv::Mat DownscaleGreyInto(const cv::Mat& image, int factor, cv::Mat& grey) {
   // Grey first: OpenCV's area resize of 8-bit grey by an integer factor has a
   // vectorised path; of BGR it measured six times slower (detector_bench).
   // A hand-written mean of each block's central 2x2 was no faster here and,
   // less smoothed, tripled the low-resolution edges and windows.
-  cv::Mat grey, small;
   if (image.channels() == 3)
     cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
   else
-    grey = image.clone();
-  if (factor == 1) return grey;
+    image.copyTo(grey);
+  if (factor == 1) return grey.clone();
+  cv::Mat small;
   cv::resize(grey, small, cv::Size(image.cols / factor, image.rows / factor), 0, 0, cv::INTER_AREA);
   return small;
+}
+
+}  // namespace
+
+cv::Mat DownscaleGrey(const cv::Mat& image, int factor) {
+  cv::Mat grey;
+  return DownscaleGreyInto(image, factor, grey);
 }
 
 CameraDetector::CameraDetector(DetectorOptions options, std::optional<MirrorGeometry> geometry, int factor)
@@ -443,7 +503,7 @@ const DetectorStages& CameraDetector::Run(const cv::Mat& image, State& state) {
   st = DetectorStages{};
   st.factor = factor_;
   auto t = Clock::now();
-  st.low_grey = DownscaleGrey(image, factor_);
+  st.low_grey = DownscaleGreyInto(image, factor_, buffers_.grey);
   st.stage_ms[static_cast<int>(Stage::kLowRes)] = MsSince(t);
   t = Clock::now();
   Interest(state);
@@ -457,9 +517,7 @@ const DetectorStages& CameraDetector::Run(const cv::Mat& image, State& state) {
     f.from_track = true;
     st.low_fingers.push_back(f);
   }
-  t = Clock::now();
   HighRes(image);
-  st.stage_ms[static_cast<int>(Stage::kHighRes)] = MsSince(t);
   // Every detection came from a window: its finger, with the tip, is what
   // the next frame keeps.
   state.last_fingers.clear();
@@ -758,25 +816,37 @@ void CameraDetector::HighRes(const cv::Mat& image) {
   jo.gap_px = options_.join_gap_px;
   jo.strength_ratio = 1e9;
 
+  const auto t_edges = Clock::now();
   // Windows overlap (the sum of their areas is often twice their union):
   // gradients and Canny once over the box around them all, each window a view.
   cv::Rect all;
   for (const LowResFinger& finger : st.low_fingers) all = all.area() ? (all | finger.roi) : finger.roi;
   const double canny_low = options_.canny_low_grey * kSobelPerGrey, canny_high = options_.canny_high_grey * kSobelPerGrey;
-  cv::Mat all_dx, all_dy, all_edges;
+  // In the detector's buffers (no allocation, no fresh pages, once the first
+  // frame has sized them): views of the box.
+  Buffers& b = buffers_;
+  for (cv::Mat* m : {&b.box_grey, &b.box_skin, &b.box_edges}) m->create(image.size(), CV_8U);
+  for (cv::Mat* m : {&b.box_dx, &b.box_dy}) m->create(image.size(), CV_16S);
+  cv::Mat all_grey = b.box_grey(all), all_dx = b.box_dx(all), all_dy = b.box_dy(all), all_edges = b.box_edges(all),
+          all_skin = b.box_skin(all);
+  const bool skin = image.channels() == 3 && options_.skin_area > 0.5;
   // ... and the lines once: the box's lines, each window takes those it holds.
   std::vector<EdgeLine> all_lines;
   if (all.area() > 0) {
-    GradientsAndCanny(image(all), canny_low, canny_high, all_dx, all_dy, all_edges);
+    GradientsAndCanny(image(all), canny_low, canny_high, all_grey, all_dx, all_dy, all_edges);
+    if (skin) SkinMask(image(all), options_, all_skin);
     for (const EdgeLine& l : CannyLines(all_edges, all_dx, all.tl(), lo, jo, geometry, options_.max_slope_deg)) {
       st.high_lines.push_back(l);
       if (l.y1 - l.y0 >= lo.min_rows) all_lines.push_back(l);
     }
   }
+  st.stage_ms[static_cast<int>(Stage::kHighResEdges)] = MsSince(t_edges);
+  const auto t_tips = Clock::now();
   for (const LowResFinger& finger : st.low_fingers) {
     const cv::Rect& roi = finger.roi;
     const cv::Rect in_all = roi - all.tl();
     cv::Mat dx = all_dx(in_all), dy = all_dy(in_all), edges = all_edges(in_all), window = image(roi);
+    cv::Mat window_skin = skin ? all_skin(in_all) : cv::Mat();
     // A noisy sensor: Canny would mark the noise and break the finger's area
     // apart. Estimate the noise from the window (median |dI/dx| of a flat
     // image with noise sigma is 2.34 sigma in Sobel units) and take a 3x3
@@ -786,8 +856,13 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     const std::vector<EdgeLine>* lines = &all_lines;
     std::vector<EdgeLine> own_lines;  // of a smoothed window
     if (noise > options_.max_noise_grey) {
-      cv::medianBlur(image(roi), window, 3);
-      GradientsAndCanny(window, canny_low, canny_high, dx, dy, edges);
+      // Into a window of its own: `window` is a view of the frame.
+      cv::Mat smoothed, grey;
+      cv::medianBlur(image(roi), smoothed, 3);
+      window = smoothed;
+      dx = cv::Mat(), dy = cv::Mat(), edges = cv::Mat();  // not into the box's buffers: other windows share them
+      GradientsAndCanny(window, canny_low, canny_high, grey, dx, dy, edges);
+      if (skin) window_skin = cv::Mat(), SkinMask(window, options_, window_skin);
       for (const EdgeLine& l : CannyLines(edges, dx, roi.tl(), lo, jo, geometry, options_.max_slope_deg))
         if (l.y1 - l.y0 >= lo.min_rows) own_lines.push_back(l);
       lines = &own_lines;
@@ -811,7 +886,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
         if (side == 1 && cost < best_r) best_r = cost, right = s;
       }
     }
-    st.roi_canny.push_back(edges.clone());
+    st.roi_canny.push_back(edges);  // a view of the detector's buffer (see DetectorStages)
     refined_.push_back(finger);
     refined_.back().left = left;
     refined_.back().right = right;
@@ -827,7 +902,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     // The tip: the lowest point of the finger's own area (FillFinger), if
     // that area ends in a rounded end and is not the scene behind.
     std::optional<Fill> fill = FillFinger(window, edges, dy, roi, left, right, y_end, width_px, options_.fill_step_grey,
-                                          options_.skin_area > 0.5 ? &options_ : nullptr, options_.merge_chroma);
+                                          window_skin, options_.merge_chroma);
     WindowOutcome& outcome = st.roi_outcome.back();
     outcome = WindowOutcome::kNoArea;
     if (!fill) continue;
@@ -890,6 +965,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     if (!near) kept.push_back(d);
   }
   st.detections = std::move(kept);
+  st.stage_ms[static_cast<int>(Stage::kTips)] = MsSince(t_tips);
 }
 
 }  // namespace mt::mirror

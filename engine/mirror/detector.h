@@ -39,8 +39,10 @@ struct Detection {
   int window = -1;           // index into DetectorStages::rois / low_fingers
 };
 
-enum class Stage { kLowRes, kInterest, kEdges, kLines, kPairs, kHighRes, kCount };
-inline constexpr const char* kStageNames[] = {"downscale", "interest", "edges", "lines", "pairs", "high-res"};
+// kHighResEdges: grey, Sobel, Canny, skin and lines over the box around all
+// windows; kTips: each window's edges refined, its area grown, its tip tested.
+enum class Stage { kLowRes, kInterest, kEdges, kLines, kPairs, kHighResEdges, kTips, kCount };
+inline constexpr const char* kStageNames[] = {"downscale", "interest", "edges", "lines", "pairs", "high-res edges", "tips"};
 
 // A finger as the low-resolution pass sees it: two edges with reflections,
 // a finger's width apart.
@@ -69,6 +71,11 @@ inline bool IsSkinColour(T b, T g, T r, const DetectorOptions& o) {
 }
 inline bool IsSkinColour(const cv::Scalar& bgr, const DetectorOptions& o) { return IsSkinColour(bgr[0], bgr[1], bgr[2], o); }
 
+// 255 where a pixel of an 8-bit BGR image is skin-coloured (IsSkinColour<float>,
+// the same arithmetic), 0 elsewhere. The detector computes it once over the
+// box around all of a frame's windows; each window's tip finder takes a view.
+void SkinMask(const cv::Mat& bgr, const DetectorOptions& o, cv::Mat& out);
+
 // What became of one high-resolution window (why it gave no tip).
 enum class WindowOutcome { kTooNarrow, kNoArea, kFlatEnd, kBackground, kNotSkin, kLowScore, kTip, kCount };
 inline constexpr const char* kWindowOutcomeNames[] = {"too narrow", "no area", "flat end", "background", "not skin", "low score", "tip"};
@@ -85,7 +92,7 @@ struct DetectorStages {
   std::vector<ReflectionPair> low_pairs; // indices into low_joined
   std::vector<LowResFinger> low_fingers;
   std::vector<cv::Rect> rois;            // full-resolution windows, one per low-resolution finger
-  std::vector<cv::Mat> roi_canny;        // CV_8U per window
+  std::vector<cv::Mat> roi_canny;        // CV_8U per window (a view of the detector's buffer: valid until its next Process or Rerun)
   std::vector<cv::Mat> roi_fill;         // CV_8U per window: the finger's own area (empty: none grown)
   std::vector<WindowOutcome> roi_outcome;  // per window
   std::vector<cv::Point2d> roi_bottom;   // per window: the area's lowest point (-1, -1: none)
@@ -110,8 +117,8 @@ struct DetectorStages {
 // vertical Sobel (CV_16S; empty: no sub-pixel step); lines and y_end in
 // full-resolution pixels. nullopt when the seed lies on an edge or
 // outside the window, the area is smaller than 0.3 width^2, or it runs out of
-// the window's lower border (no end seen). With `skin`, a pixel of a BGR
-// window whose chromaticity is not skin's (its min/max_skin_r and _g) is a
+// the window's lower border (no end seen). With a `skin` mask (SkinMask of
+// the window; empty: none), a pixel whose chromaticity is not skin's is a
 // barrier too: the area does not run on into the glass or the reflection.
 // With merge_chroma > 0, the parts next to the area across a thin edge
 // (shading, a highlight) whose mean chromaticity is within merge_chroma of
@@ -124,7 +131,7 @@ struct Fill {
 };
 std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
                                const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step,
-                               const DetectorOptions* skin = nullptr, double merge_chroma = 0);
+                               const cv::Mat& skin = cv::Mat(), double merge_chroma = 0);
 
 class CameraDetector {
  public:
@@ -163,6 +170,12 @@ class CameraDetector {
   int factor_;
   State state_, before_last_;
   std::vector<LowResFinger> refined_;  // per window: its finger with the high-resolution edges
+  // Full-frame buffers the high-resolution stages write views of, reused
+  // between frames: allocating them per frame cost more in page faults than
+  // Canny itself (detector_bench).
+  struct Buffers {
+    cv::Mat grey, box_grey, box_dx, box_dy, box_edges, box_skin;
+  } buffers_;
   DetectorStages stages_;
 };
 

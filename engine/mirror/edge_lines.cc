@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace mt::mirror {
 
@@ -154,32 +155,67 @@ std::vector<EdgeLine> FitLines(const std::vector<EdgeChain>& chains, const LineF
 }
 
 std::vector<EdgeLine> JoinBrokenLines(std::vector<EdgeLine> lines, const JoinOptions& o) {
+  // Joins the first joinable pair (upper i, lower j) in the order (i, j),
+  // then looks again, until none is left. Lines stay sorted by y0 (a join
+  // keeps the upper line's y0), so the lower lines of line i are a run
+  // starting at the first y0 >= its y1. A join changes only line i: the
+  // pairs before it that can have become joinable are those with i as the
+  // lower line; every pair after it is looked at anyway. So the search goes
+  // on from there, not from the start, and joins the same pairs in the same
+  // order as looking again from the start would.
   std::sort(lines.begin(), lines.end(), [](const EdgeLine& a, const EdgeLine& b) { return a.y0 < b.y0; });
-  bool joined = true;
-  while (joined) {
-    joined = false;
-    for (size_t i = 0; i < lines.size() && !joined; ++i) {
-      for (size_t j = 0; j < lines.size() && !joined; ++j) {
-        if (i == j) continue;
-        EdgeLine& a = lines[i];  // upper
-        const EdgeLine& b = lines[j];
-        if (a.sign != b.sign) continue;
-        double gap = b.y0 - a.y1;
-        if (gap < 0 || gap > o.gap_px) continue;
-        if (std::abs(a.AngleDeg() - b.AngleDeg()) > o.angle_deg) continue;
-        if (std::abs(a.X(b.y0) - b.X(b.y0)) > o.distance_px || std::abs(b.X(a.y1) - a.X(a.y1)) > o.distance_px)
-          continue;
-        double ratio = std::max(a.strength, b.strength) / std::max(1e-9, std::min(a.strength, b.strength));
-        if (ratio > o.strength_ratio) continue;
-        double total = a.n + b.n;
-        a.strength = (a.strength * a.n + b.strength * b.n) / total;
-        a.n += b.n, a.sy += b.sy, a.syy += b.syy, a.sx += b.sx, a.sxy += b.sxy, a.sxx += b.sxx;
-        a.y1 = b.y1;
-        a.Refit();
-        lines.erase(lines.begin() + static_cast<long>(j));
-        joined = true;
-      }
+  std::vector<double> angle(lines.size());
+  for (size_t k = 0; k < lines.size(); ++k) angle[k] = lines[k].AngleDeg();
+  auto joinable = [&](size_t i, size_t j) {
+    const EdgeLine& a = lines[i];  // upper
+    const EdgeLine& b = lines[j];
+    if (a.sign != b.sign) return false;
+    const double gap = b.y0 - a.y1;
+    if (gap < 0 || gap > o.gap_px) return false;
+    if (std::abs(angle[i] - angle[j]) > o.angle_deg) return false;
+    if (std::abs(a.X(b.y0) - b.X(b.y0)) > o.distance_px || std::abs(b.X(a.y1) - a.X(a.y1)) > o.distance_px) return false;
+    const double ratio = std::max(a.strength, b.strength) / std::max(1e-9, std::min(a.strength, b.strength));
+    return ratio <= o.strength_ratio;
+  };
+  auto join = [&](size_t i, size_t j) {
+    EdgeLine& a = lines[i];
+    const EdgeLine& b = lines[j];
+    const double total = a.n + b.n;
+    a.strength = (a.strength * a.n + b.strength * b.n) / total;
+    a.n += b.n, a.sy += b.sy, a.syy += b.syy, a.sx += b.sx, a.sxy += b.sxy, a.sxx += b.sxx;
+    a.y1 = b.y1;
+    a.Refit();
+    angle[i] = a.AngleDeg();
+    lines.erase(lines.begin() + static_cast<long>(j));
+    angle.erase(angle.begin() + static_cast<long>(j));
+  };
+  // The first lower line of line i in index order, or npos.
+  auto first_lower = [&](size_t i) {
+    const double y1 = lines[i].y1;
+    auto it = std::lower_bound(lines.begin(), lines.end(), y1, [](const EdgeLine& l, double y) { return l.y0 < y; });
+    for (size_t j = static_cast<size_t>(it - lines.begin()); j < lines.size() && lines[j].y0 <= y1 + o.gap_px; ++j)
+      if (j != i && joinable(i, j)) return j;
+    return std::string::npos;
+  };
+  size_t i = 0;
+  while (i < lines.size()) {
+    const size_t j = first_lower(i);
+    if (j == std::string::npos) {
+      ++i;
+      continue;
     }
+    join(i, j);
+    size_t changed = j < i ? i - 1 : i;  // erasing j moved line i up one place
+    // The first pair now is one of an earlier line with the changed one
+    // below it, if any (a join there changes that earlier line in turn) ...
+    for (;;) {
+      size_t k = 0;
+      while (k < changed && !joinable(k, changed)) ++k;
+      if (k == changed) break;
+      join(k, changed);
+      changed = k;
+    }
+    i = changed;  // ... else the changed line's own, and those after it
   }
   return lines;
 }

@@ -41,7 +41,7 @@ struct EdgeLine {
 };
 
 // Grows regions from edge pixels: `sign` is CV_8S (-1, 0, +1 per pixel),
-// `strength` CV_16S (|dI/dx|). A region only grows downwards from its last
+// `strength` CV_16S (dI/dx or |dI/dx|: its magnitude is taken). A region only grows downwards from its last
 // pixel to a same-signed pixel within one column, so where the end of one
 // edge touches the middle of another they stay two regions (unlike 4-way
 // growing). Regions shorter than min_rows are dropped.

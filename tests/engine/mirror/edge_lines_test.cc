@@ -1,5 +1,9 @@
 #include "engine/mirror/edge_lines.h"
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 namespace mt::mirror {
@@ -89,6 +93,78 @@ TEST(JoinBrokenLines, BrokenEdgeJoinsAndAParallelOneDoesNot) {
   EXPECT_EQ(JoinBrokenLines({Segment(0.2, 10, 0, 20), Segment(0.2, 10, 30, 50)}, o).size(), 2u);
   // Directions disagree.
   EXPECT_EQ(JoinBrokenLines({Segment(0.0, 10, 0, 20), Segment(0.5, -2, 25, 50)}, o).size(), 2u);
+}
+
+// The definition JoinBrokenLines follows, written the slow way: join the
+// first joinable (upper, lower) pair in index order, then look again from
+// the start, until no pair joins.
+std::vector<EdgeLine> JoinFromTheStart(std::vector<EdgeLine> lines, const JoinOptions& o) {
+  std::sort(lines.begin(), lines.end(), [](const EdgeLine& a, const EdgeLine& b) { return a.y0 < b.y0; });
+  for (bool joined = true; joined;) {
+    joined = false;
+    for (size_t i = 0; i < lines.size() && !joined; ++i)
+      for (size_t j = 0; j < lines.size() && !joined; ++j) {
+        EdgeLine& a = lines[i];
+        const EdgeLine& b = lines[j];
+        const double gap = b.y0 - a.y1;
+        if (i == j || a.sign != b.sign || gap < 0 || gap > o.gap_px) continue;
+        if (std::abs(a.AngleDeg() - b.AngleDeg()) > o.angle_deg) continue;
+        if (std::abs(a.X(b.y0) - b.X(b.y0)) > o.distance_px || std::abs(b.X(a.y1) - a.X(a.y1)) > o.distance_px) continue;
+        if (std::max(a.strength, b.strength) / std::max(1e-9, std::min(a.strength, b.strength)) > o.strength_ratio) continue;
+        const double total = a.n + b.n;
+        a.strength = (a.strength * a.n + b.strength * b.n) / total;
+        a.n += b.n, a.sy += b.sy, a.syy += b.syy, a.sx += b.sx, a.sxy += b.sxy, a.sxx += b.sxx;
+        a.y1 = b.y1;
+        a.Refit();
+        lines.erase(lines.begin() + static_cast<long>(j));
+        joined = true;
+      }
+  }
+  return lines;
+}
+
+// Many short pieces of a few edges (chains of joins, pieces that could join
+// two ways, single-row pieces sharing a row): the fast search joins exactly
+// what looking again from the start joins.
+TEST(JoinBrokenLines, JoinsWhatLookingAgainFromTheStartJoins) {
+  cv::RNG rng(7);
+  const JoinOptions o{8, 2.0, 6, 1.8};
+  int joins = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<EdgeLine> pieces;
+    const int edges = 1 + trial % 5;
+    for (int e = 0; e < edges; ++e) {
+      const double m = rng.uniform(-0.3, 0.3), b = rng.uniform(0.0, 40.0);
+      for (int y = rng.uniform(0, 10); y < 120;) {
+        const int len = rng.uniform(1, 12);
+        // A piece's pixels: the edge's columns, rounded, with its sums.
+        const double mp = m + rng.uniform(-0.05, 0.05), bp = b + rng.uniform(-1.5, 1.5);
+        EdgeLine l;
+        for (int r = y; r < y + len; ++r) {
+          const double x = std::round(mp * r + bp);
+          l.n += 1, l.sy += r, l.syy += double(r) * r, l.sx += x, l.sxy += x * r, l.sxx += x * x;
+        }
+        l.y0 = y, l.y1 = y + len - 1;
+        l.strength = rng.uniform(60.0, 120.0);
+        l.sign = rng.uniform(0, 4) == 0 ? -1 : 1;
+        l.Refit();
+        pieces.push_back(l);
+        y += len + rng.uniform(0, 8);
+      }
+    }
+    const auto fast = JoinBrokenLines(pieces, o);
+    const auto slow = JoinFromTheStart(pieces, o);
+    ASSERT_EQ(fast.size(), slow.size()) << "trial " << trial;
+    for (size_t k = 0; k < fast.size(); ++k) {
+      EXPECT_EQ(fast[k].y0, slow[k].y0);
+      EXPECT_EQ(fast[k].y1, slow[k].y1);
+      EXPECT_EQ(fast[k].m, slow[k].m);
+      EXPECT_EQ(fast[k].b, slow[k].b);
+      EXPECT_EQ(fast[k].strength, slow[k].strength);
+    }
+    joins += static_cast<int>(pieces.size() - fast.size());
+  }
+  EXPECT_GT(joins, 500);  // the pieces did join, many times
 }
 
 }  // namespace

@@ -118,8 +118,9 @@ TEST(FillFinger, TheSkinBarrierStopsTheAreaWhereASoftEdgeFadesIntoTheGlass) {
   const cv::Rect roi(0, 0, 100, 120);
   auto plain = FillFinger(w.image, w.edges, w.dy, roi, Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25, 6);
   EXPECT_FALSE(plain) << "the area ended at y " << plain->bottom.y;
-  const DetectorOptions skin;
-  auto fill = FillFinger(w.image, w.edges, w.dy, roi, Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25, 6, &skin);
+  cv::Mat skin;
+  SkinMask(w.image, DetectorOptions{}, skin);
+  auto fill = FillFinger(w.image, w.edges, w.dy, roi, Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25, 6, skin);
   ASSERT_TRUE(fill);
   EXPECT_NEAR(fill->bottom.x, 50, 2.0);
   EXPECT_NEAR(fill->bottom.y, 90, 6.0);
@@ -142,12 +143,13 @@ TEST(FillFinger, APartSplitOffByShadingJoinsTheArea) {
     }
   w.Finish();
   const cv::Rect roi(0, 0, 100, 120);
-  const DetectorOptions skin_ranges;
-  auto split = FillFinger(w.image, w.edges, w.dy, roi, Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25, 6, &skin_ranges, 0);
+  cv::Mat skin_ranges;
+  SkinMask(w.image, DetectorOptions{}, skin_ranges);
+  auto split = FillFinger(w.image, w.edges, w.dy, roi, Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25, 6, skin_ranges, 0);
   ASSERT_TRUE(split);
   EXPECT_GT(cv::norm(split->bottom - cv::Point2d(50, 90.5)), 5.0) << "the shading edge did not split the area";
   auto merged =
-      FillFinger(w.image, w.edges, w.dy, roi, Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25, 6, &skin_ranges, 0.01);
+      FillFinger(w.image, w.edges, w.dy, roi, Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25, 6, skin_ranges, 0.01);
   ASSERT_TRUE(merged);
   EXPECT_NEAR(merged->bottom.x, 50, 1.5);
   EXPECT_NEAR(merged->bottom.y, 90.5, 1.0);

@@ -4,7 +4,9 @@
 // images). The default ranges come from that set's box plot; here they are
 // held to what they do on it, pixel by pixel (the detector applies them to
 // an area's mean colour, which is steadier than one pixel).
+#include <algorithm>
 #include <fstream>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -19,11 +21,22 @@ TEST(SkinGate, DefaultRangesKeepRealSkinAndRejectMostElse) {
   const DetectorOptions o;
   int b, g, r, label;
   long skin = 0, skin_kept = 0, other = 0, other_kept = 0;
+  std::vector<cv::Vec3b> pixels;
+  std::vector<char> per_pixel;
   while (in >> b >> g >> r >> label) {
     const bool kept = IsSkinColour(cv::Scalar(b, g, r), o);
     if (label == 1) ++skin, skin_kept += kept;
     else ++other, other_kept += kept;
+    pixels.emplace_back(b, g, r);
+    per_pixel.push_back(IsSkinColour<float>(b, g, r, o));
   }
+  // The tip finder's mask of a whole image (SkinMask) says the same of every pixel.
+  cv::Mat image(1, static_cast<int>(pixels.size()), CV_8UC3, pixels.data()), mask;
+  SkinMask(image, o, mask);
+  long differ = 0;
+  for (size_t i = 0; i < pixels.size(); ++i) differ += (mask.at<uint8_t>(0, static_cast<int>(i)) == 255) != bool(per_pixel[i]);
+  EXPECT_EQ(differ, 0);
+  EXPECT_EQ(cv::countNonZero(mask), static_cast<int>(std::count(per_pixel.begin(), per_pixel.end(), 1)));
   ASSERT_EQ(skin, 50859);
   ASSERT_EQ(other, 194198);
   const double skin_rate = static_cast<double>(skin_kept) / skin, other_rate = static_cast<double>(other_kept) / other;
