@@ -13,11 +13,13 @@
 #include "app/cli_bench.h"
 #include "app/cli_record.h"
 #include "app/cli_simulate.h"
+#include "engine/core/memory.h"
 #ifdef MT_WITH_GUI
 #include "app/cli_gui.h"
 #endif
 
 int main(int argc, char** argv) {
+  mt::KeepFreedMemory();  // before any thread: a frame's buffers are reused, not faulted in again
   // OpenCV's warnings (a backend probing, a camera refusing) would bury the
   // one line our errors promise; its errors still show.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);

@@ -2,7 +2,7 @@
 # here may link ImGui, GLFW or OpenGL.
 
 mt_add_library(mt_core
-  SOURCES core/error.cc core/camera.cc core/plane_fit.cc
+  SOURCES core/error.cc core/camera.cc core/plane_fit.cc core/memory.cc
   DEPS opencv_core opencv_calib3d Eigen3::Eigen)
 
 mt_add_library(mt_io

@@ -138,9 +138,70 @@ namespace {
 // finger's area, 128 = a try, 2 = a rejected try.
 cv::Rect Inner(const cv::Rect& roi) { return {1, 1, roi.width, roi.height}; }
 
-int FloodInto(cv::Mat& window, cv::Mat& mask, cv::Point seed, double step, int value, cv::Rect* box) {
-  return cv::floodFill(window, mask, seed, cv::Scalar(), box, cv::Scalar::all(step), cv::Scalar::all(step),
-                       4 | cv::FLOODFILL_MASK_ONLY | (value << 8));
+}  // namespace
+
+namespace {
+
+template <int kChannels>
+void FloodFillN(const cv::Mat& window, uint8_t* m0, std::ptrdiff_t ms, int d, uint8_t value, std::vector<cv::Point>& filled,
+                Flood& out) {
+  const uint8_t* w0 = window.ptr<uint8_t>(0);
+  const std::ptrdiff_t ws = static_cast<std::ptrdiff_t>(window.step[0]);
+  int x0 = filled[0].x, x1 = x0, y0 = filled[0].y, y1 = y0;
+  int64_t sum[kChannels] = {};
+  auto close = [d](const uint8_t* a, const uint8_t* b) {
+    bool c = true;
+    for (int k = 0; k < kChannels; ++k) c &= std::abs(a[k] - b[k]) <= d;
+    return c;
+  };
+  for (size_t k = 0; k < filled.size(); ++k) {
+    const cv::Point q = filled[k];
+    const uint8_t* pq = w0 + q.y * ws + q.x * kChannels;
+    uint8_t* mq = m0 + q.y * ms + q.x;
+    for (int c = 0; c < kChannels; ++c) sum[c] += pq[c];
+    x0 = std::min(x0, q.x), x1 = std::max(x1, q.x), y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+    // Right, left, down, up; a free mask pixel is inside the window.
+    if (!mq[1] && close(pq + kChannels, pq)) mq[1] = value, filled.emplace_back(q.x + 1, q.y);
+    if (!mq[-1] && close(pq - kChannels, pq)) mq[-1] = value, filled.emplace_back(q.x - 1, q.y);
+    if (!mq[ms] && close(pq + ws, pq)) mq[ms] = value, filled.emplace_back(q.x, q.y + 1);
+    if (!mq[-ms] && close(pq - ws, pq)) mq[-ms] = value, filled.emplace_back(q.x, q.y - 1);
+  }
+  out.area = static_cast<int>(filled.size());
+  out.box = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+  for (int c = 0; c < kChannels; ++c) out.sum[c] = static_cast<double>(sum[c]);
+}
+
+}  // namespace
+
+Flood FloodFill4(const cv::Mat& window, cv::Mat& mask, cv::Point seed, double step, uint8_t value,
+                 std::vector<cv::Point>& filled) {
+  CV_Assert(window.depth() == CV_8U && (window.channels() == 1 || window.channels() == 3));
+  CV_Assert(mask.type() == CV_8U && mask.rows == window.rows + 2 && mask.cols == window.cols + 2 && value != 0);
+  const int d = std::clamp(cvFloor(step), 0, 255);  // cv::floodFill floors an 8-bit image's range too
+  Flood out;
+  filled.clear();
+  if (seed.x < 0 || seed.y < 0 || seed.x >= window.cols || seed.y >= window.rows) return out;
+  // Every pixel of the mask's border is nonzero: a neighbour outside the
+  // window is never free, so no bounds test is needed.
+  uint8_t* m0 = mask.ptr<uint8_t>(1) + 1;
+  const std::ptrdiff_t ms = static_cast<std::ptrdiff_t>(mask.step[0]);
+  if (m0[seed.y * ms + seed.x]) return out;
+  m0[seed.y * ms + seed.x] = value;
+  filled.push_back(seed);
+  if (window.channels() == 3)
+    FloodFillN<3>(window, m0, ms, d, value, filled, out);
+  else
+    FloodFillN<1>(window, m0, ms, d, value, filled, out);
+  return out;
+}
+
+namespace {
+
+// Mean colour as cv::mean gives it (the sum times the reciprocal of the count).
+cv::Scalar MeanOf(const cv::Scalar& sum, int area) { return sum * (area ? 1.0 / area : 0.0); }
+
+void Relabel(cv::Mat& mask, const std::vector<cv::Point>& points, uint8_t value) {
+  for (const cv::Point& p : points) mask.at<uint8_t>(p.y + 1, p.x + 1) = value;
 }
 
 // Chromaticity distance (max over channels) and brightness ratio of two mean colours.
@@ -156,12 +217,13 @@ void CompareColours(const cv::Scalar& a, const cv::Scalar& b, int channels, doub
 // area: the parts next to the area (across an edge a pixel or two wide) of
 // the body's chromaticity (within max_chroma), which end inside the window,
 // join it. The others stay barriers.
-void MergeSameColourParts(cv::Mat& window, cv::Mat& mask, const cv::Rect& roi, double step, double max_chroma, cv::Rect& box) {
+void MergeSameColourParts(const cv::Mat& window, cv::Mat& mask, const cv::Rect& roi, double step, double max_chroma,
+                          cv::Rect& box, cv::Scalar& body_sum, int& body_area, std::vector<cv::Point>& filled) {
   cv::Mat inside = mask(Inner(roi));
-  const cv::Scalar body = cv::mean(window, inside == 255);
+  const cv::Scalar body = MeanOf(body_sum, body_area);
   cv::Mat near;
   cv::dilate(inside == 255, near, cv::Mat(), cv::Point(-1, -1), 2);
-  // Each try is one flood fill; the mean and the relabelling stay inside its box.
+  // Each try is one flood fill, relabelled from the list of what it filled.
   int merged = 0, tries = 0;
   // at most 64 tries (a bound on the time); a part under 4 pixels is a
   // speck between edges, not a part of the finger (joined, they let the
@@ -171,18 +233,16 @@ void MergeSameColourParts(cv::Mat& window, cv::Mat& mask, const cv::Rect& roi, d
     const uint8_t* n = near.ptr<uint8_t>(y);
     for (int x = 0; x < roi.width && merged < 6 && tries < kTries; ++x) {
       if (!n[x] || inside.at<uint8_t>(y, x) != 0) continue;
-      cv::Rect part;
-      const int area = FloodInto(window, mask, cv::Point(x, y), step, 128, &part);
+      const Flood part = FloodFill4(window, mask, cv::Point(x, y), step, 128, filled);
       ++tries;
-      cv::Mat part_mask = inside(part), tried = part_mask == 128;
-      bool same = area >= kMinArea && part.y + part.height < roi.height - 1;
+      bool same = part.area >= kMinArea && part.box.y + part.box.height < roi.height - 1;
       if (same) {
         double chroma, ratio;
-        CompareColours(body, cv::mean(window(part), tried), window.channels(), &chroma, &ratio);
+        CompareColours(body, MeanOf(part.sum, part.area), window.channels(), &chroma, &ratio);
         same = chroma <= max_chroma && ratio > 0.35 && ratio < 1.5;
       }
-      part_mask.setTo(same ? 255 : 2, tried);
-      if (same) box |= part, ++merged;
+      Relabel(mask, filled, same ? 255 : 2);
+      if (same) box |= part.box, ++merged, body_sum += part.sum, body_area += part.area;
     }
   }
 }
@@ -193,7 +253,8 @@ void MergeSameColourParts(cv::Mat& window, cv::Mat& mask, const cv::Rect& roi, d
 // window and is of the body's colour (chromaticity; the shading only darkens
 // it). The gap to the reflection is the background's colour; the reflection
 // is long.
-void GrowPastShadingEdge(cv::Mat& window, cv::Mat& mask, const cv::Rect& roi, double width_px, double step, cv::Rect& box) {
+void GrowPastShadingEdge(const cv::Mat& window, cv::Mat& mask, const cv::Rect& roi, double width_px, double step,
+                         cv::Rect& box, cv::Scalar& body_sum, int& body_area, std::vector<cv::Point>& filled) {
   for (int pass = 0; pass < 2; ++pass) {
     const int row = box.y + box.height - 1;
     const uint8_t* last_row = mask.ptr<uint8_t>(row + 1) + 1;
@@ -213,19 +274,17 @@ void GrowPastShadingEdge(cv::Mat& window, cv::Mat& mask, const cv::Rect& roi, do
       if (v != 1) break;  // not an edge pixel: a wall, or an earlier try
     }
     if (next.x < 0) return;
-    cv::Rect more;
-    const int more_area = FloodInto(window, mask, next, step, 128, &more);
-    bool same = more.y + more.height < roi.height - 1 && more.height <= 1.2 * width_px &&
-                more_area <= 1.5 * width_px * width_px;
-    cv::Mat inside = mask(Inner(roi));
+    const Flood more = FloodFill4(window, mask, next, step, 128, filled);
+    bool same = more.box.y + more.box.height < roi.height - 1 && more.box.height <= 1.2 * width_px &&
+                more.area <= 1.5 * width_px * width_px;
     if (same) {
       double chroma, ratio;
-      CompareColours(cv::mean(window, inside == 255), cv::mean(window, inside == 128), window.channels(), &chroma, &ratio);
+      CompareColours(MeanOf(body_sum, body_area), MeanOf(more.sum, more.area), window.channels(), &chroma, &ratio);
       same = chroma < 0.04 && ratio > 0.35 && ratio < 1.5;
     }
-    inside.setTo(same ? 255 : 2, inside == 128);  // a rejected try stays a barrier
+    Relabel(mask, filled, same ? 255 : 2);  // a rejected try stays a barrier
     if (!same) return;
-    box |= more;
+    box |= more.box, body_sum += more.sum, body_area += more.area;
   }
 }
 
@@ -279,7 +338,7 @@ int CountValue(const cv::Mat& mask, int row, int value) {
 
 }  // namespace
 
-std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
+std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
                                const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step,
                                const cv::Mat& skin, double merge_chroma) {
   CV_Assert(skin.empty() || (skin.type() == CV_8U && skin.size() == window.size()));
@@ -300,11 +359,16 @@ std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::M
   const cv::Point seed(cvRound(0.5 * (left.X(ys) + right.X(ys))) - roi.x, cvRound(ys) - roi.y);
   if (seed.x < 0 || seed.y < 0 || seed.x >= roi.width || seed.y >= roi.height) return std::nullopt;
   if (mask.at<uint8_t>(seed.y + 1, seed.x + 1)) return std::nullopt;
-  cv::Rect box;
-  const int area = FloodInto(window, mask, seed, step, 255, &box);
-  if (area < 0.3 * width_px * width_px || box.y + box.height >= roi.height - 1) return std::nullopt;
-  if (merge_chroma > 0) MergeSameColourParts(window, mask, roi, step, merge_chroma, box);
-  GrowPastShadingEdge(window, mask, roi, width_px, step, box);
+  // Scratch for the flood fills' pixel lists, kept between calls (a window's
+  // list is tens of kilobytes).
+  thread_local std::vector<cv::Point> filled;
+  const Flood area = FloodFill4(window, mask, seed, step, 255, filled);
+  cv::Rect box = area.box;
+  if (area.area < 0.3 * width_px * width_px || box.y + box.height >= roi.height - 1) return std::nullopt;
+  cv::Scalar body_sum = area.sum;
+  int body_area = area.area;
+  if (merge_chroma > 0) MergeSameColourParts(window, mask, roi, step, merge_chroma, box, body_sum, body_area, filled);
+  GrowPastShadingEdge(window, mask, roi, width_px, step, box, body_sum, body_area, filled);
   const bool waist = CutAtWaist(mask, roi, seed.y + cvRound(0.3 * width_px), width_px, box);
   const int bottom_row = box.y + box.height - 1;
   double sum_x = 0;
@@ -833,7 +897,8 @@ void CameraDetector::HighRes(const cv::Mat& image) {
   // ... and the lines once: the box's lines, each window takes those it holds.
   std::vector<EdgeLine> all_lines;
   if (all.area() > 0) {
-    GradientsAndCanny(image(all), canny_low, canny_high, all_grey, all_dx, all_dy, all_edges);
+    // The frame's grey is already in buffers_.grey (the downscale made it).
+    GradientsAndCanny(buffers_.grey(all), canny_low, canny_high, all_grey, all_dx, all_dy, all_edges);
     if (skin) SkinMask(image(all), options_, all_skin);
     for (const EdgeLine& l : CannyLines(all_edges, all_dx, all.tl(), lo, jo, geometry, options_.max_slope_deg)) {
       st.high_lines.push_back(l);

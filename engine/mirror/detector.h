@@ -123,13 +123,28 @@ struct DetectorStages {
 // With merge_chroma > 0, the parts next to the area across a thin edge
 // (shading, a highlight) whose mean chromaticity is within merge_chroma of
 // the area's join it.
+// The 4-connected area of a window (8-bit grey or BGR) grown from `seed`
+// to neighbours within `step` (floored) in every channel, over the free (0)
+// pixels of `mask` (cv::floodFill's layout: one pixel larger all round, its
+// border nonzero), which it sets to `value`. The same area cv::floodFill
+// finds with a floating range and FLOODFILL_MASK_ONLY, without its per-call
+// pass over the whole mask; it also sums the area's colour. `filled` is
+// set to the area's pixels (window coordinates).
+struct Flood {
+  int area = 0;
+  cv::Rect box;      // window coordinates
+  cv::Scalar sum;    // of the area's pixels, per channel
+};
+Flood FloodFill4(const cv::Mat& window, cv::Mat& mask, cv::Point seed, double step, uint8_t value,
+                 std::vector<cv::Point>& filled);
+
 struct Fill {
   cv::Point2d bottom;         // full resolution: mean column of the lowest row; the brightness step below it (sub-pixel)
   double width_fraction = 0;  // of the corridor's width, at the seed row
   double cap_fraction = 0;    // of the corridor's width, a tenth of the width above the lowest row (round end: small)
   cv::Mat mask;               // CV_8U, window size, 255 inside
 };
-std::optional<Fill> FillFinger(cv::Mat window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
+std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
                                const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step,
                                const cv::Mat& skin = cv::Mat(), double merge_chroma = 0);
 

@@ -9,6 +9,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "engine/core/memory.h"
 #include "engine/mirror/detector.h"
 #include "engine/sim/sim_source.h"
 
@@ -79,4 +80,11 @@ BENCHMARK(BM_OpenCvCannyHough)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  mt::KeepFreedMemory();  // as mirrortrack does: the same allocator settings for every case
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
