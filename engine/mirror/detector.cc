@@ -221,19 +221,24 @@ void MergeSameColourParts(const cv::Mat& window, cv::Mat& mask, const cv::Rect& 
                           cv::Rect& box, cv::Scalar& body_sum, int& body_area, std::vector<cv::Point>& filled) {
   cv::Mat inside = mask(Inner(roi));
   const cv::Scalar body = MeanOf(body_sum, body_area);
+  // The tries start next to the area (within two pixels of it), in raster
+  // order; nothing lies next to it outside its box grown by two.
+  const cv::Rect near_box = cv::Rect(box.x - 2, box.y - 2, box.width + 4, box.height + 4) & cv::Rect(0, 0, roi.width, roi.height);
   cv::Mat near;
-  cv::dilate(inside == 255, near, cv::Mat(), cv::Point(-1, -1), 2);
+  cv::dilate(inside(near_box) == 255, near, cv::Mat(), cv::Point(-1, -1), 2);
   // Each try is one flood fill, relabelled from the list of what it filled.
   int merged = 0, tries = 0;
   // at most 64 tries (a bound on the time); a part under 4 pixels is a
   // speck between edges, not a part of the finger (joined, they let the
   // area through the outline)
-  constexpr int kTries = 64, kMinArea = 4;
-  for (int y = 0; y < roi.height && merged < 6 && tries < kTries; ++y) {
-    const uint8_t* n = near.ptr<uint8_t>(y);
-    for (int x = 0; x < roi.width && merged < 6 && tries < kTries; ++x) {
-      if (!n[x] || inside.at<uint8_t>(y, x) != 0) continue;
-      const Flood part = FloodFill4(window, mask, cv::Point(x, y), step, 128, filled);
+  constexpr int kTries = 64, kMinArea = 4, kMaxMerged = 6;
+  for (int yn = 0; yn < near.rows; ++yn) {
+    const int y = yn + near_box.y;
+    const uint8_t* n = near.ptr<uint8_t>(yn);
+    const uint8_t* in = inside.ptr<uint8_t>(y) + near_box.x;
+    for (int xn = 0; xn < near.cols; ++xn) {
+      if (!n[xn] || in[xn]) continue;
+      const Flood part = FloodFill4(window, mask, cv::Point(xn + near_box.x, y), step, 128, filled);
       ++tries;
       bool same = part.area >= kMinArea && part.box.y + part.box.height < roi.height - 1;
       if (same) {
@@ -243,6 +248,7 @@ void MergeSameColourParts(const cv::Mat& window, cv::Mat& mask, const cv::Rect& 
       }
       Relabel(mask, filled, same ? 255 : 2);
       if (same) box |= part.box, ++merged, body_sum += part.sum, body_area += part.area;
+      if (merged >= kMaxMerged || tries >= kTries) return;
     }
   }
 }

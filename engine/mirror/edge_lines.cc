@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 
 namespace mt::mirror {
@@ -36,7 +38,12 @@ std::vector<EdgeChain> GrowVerticalRegions(const cv::Mat& sign, const cv::Mat& s
     const int16_t* g = strength.ptr<int16_t>(y);
     std::fill(cur.begin(), cur.end(), -1);
     for (int x = 0; x < w; ++x) {
-      if (!s[x]) continue;
+      if (!s[x]) {
+        // Edge maps are mostly empty: skip eight empty pixels at a time.
+        uint64_t eight;
+        while (x + 9 <= w && (std::memcpy(&eight, s + x + 1, 8), eight == 0)) x += 8;
+        continue;
+      }
       // A run of three or more edge pixels along a row is a horizontal edge
       // crossing: skip it so a vertical edge is not led astray (joining
       // bridges the one-row break).
