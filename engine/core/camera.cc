@@ -21,10 +21,35 @@ cv::Vec3d CameraModel::ToCamera(const cv::Point3d& p) const {
 
 cv::Vec3d CameraModel::CenterInDisplay() const { return -(cam_from_display_R.t() * cam_from_display_t); }
 
+cv::Point2d CameraModel::Undistort(const cv::Point2d& pixel) const {
+  // cv::undistortPoints' iteration for one point, in its order of operations
+  // (five rounds of x = (x0 - tangential) / radial; no tilt, R or P, whose
+  // identity steps are exact), without its per-call arrays: the detector
+  // asks for thousands of rays a frame. A test holds it to OpenCV's bit for bit.
+  const double fx = camera_matrix(0, 0), fy = camera_matrix(1, 1), ifx = 1. / fx, ify = 1. / fy;
+  const double cx = camera_matrix(0, 2), cy = camera_matrix(1, 2);
+  const double k1 = distortion[0], k2 = distortion[1], p1 = distortion[2], p2 = distortion[3], k3 = distortion[4];
+  double x = (pixel.x - cx) * ifx, y = (pixel.y - cy) * ify;
+  const double x0 = x, y0 = y;
+  for (int j = 0; j < 5; ++j) {
+    const double r2 = x * x + y * y;
+    const double icdist = 1 / (1 + ((k3 * r2 + k2) * r2 + k1) * r2);
+    if (icdist < 0) {  // OpenCV gives up where the model folds over
+      x = (pixel.x - cx) * ifx;
+      y = (pixel.y - cy) * ify;
+      break;
+    }
+    const double delta_x = 2 * p1 * x * y + p2 * (r2 + 2 * x * x);
+    const double delta_y = p1 * (r2 + 2 * y * y) + 2 * p2 * x * y;
+    x = (x0 - delta_x) * icdist;
+    y = (y0 - delta_y) * icdist;
+  }
+  return {x, y};
+}
+
 cv::Vec3d CameraModel::RayInDisplay(const cv::Point2d& pixel) const {
-  std::vector<cv::Point2d> in{pixel}, norm;
-  cv::undistortPoints(in, norm, camera_matrix, distortion);
-  cv::Vec3d d_cam(norm[0].x, norm[0].y, 1.0);
+  const cv::Point2d n = Undistort(pixel);
+  cv::Vec3d d_cam(n.x, n.y, 1.0);
   cv::Vec3d d = cam_from_display_R.t() * d_cam;
   return d / cv::norm(d);
 }

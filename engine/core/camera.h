@@ -31,6 +31,9 @@ struct CameraModel {
   // Unit direction, in the display frame, of the ray through a pixel
   // (distortion removed).
   cv::Vec3d RayInDisplay(const cv::Point2d& pixel) const;
+  // Normalised image coordinates of a pixel with the distortion removed:
+  // what cv::undistortPoints gives for it (the same iteration, bit for bit).
+  cv::Point2d Undistort(const cv::Point2d& pixel) const;
 
   bool InImage(const cv::Point2d& px, double margin_px = 0.0) const {
     return px.x >= -0.5 + margin_px && px.y >= -0.5 + margin_px &&

@@ -1,6 +1,7 @@
 #include "engine/core/camera.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
 
 namespace mt {
 namespace {
@@ -50,6 +51,34 @@ TEST(CameraModel, CentreMapsToCameraOrigin) {
   EXPECT_NEAR(o[0], -60, 1e-9);
   EXPECT_NEAR(o[2], 30, 1e-9);
   EXPECT_LT(cv::norm(c.ToCamera(cv::Point3d(o[0], o[1], o[2]))), 1e-9);
+}
+
+// The per-point undistortion the detector uses is cv::undistortPoints'
+// iteration, bit for bit, over the image and beyond it, for strong and
+// zero distortion.
+TEST(CameraModel, UndistortIsOpenCvsUndistortPointsExactly) {
+  cv::RNG rng(3);
+  long compared = 0;
+  for (int cam = 0; cam < 20; ++cam) {
+    CameraModel c = TestCamera();
+    c.camera_matrix = cv::Matx33d(rng.uniform(300.0, 900.0), 0, rng.uniform(280.0, 360.0), 0, rng.uniform(300.0, 900.0),
+                                  rng.uniform(200.0, 280.0), 0, 0, 1);
+    if (cam % 5 == 0)
+      c.distortion = cv::Vec<double, 5>(0, 0, 0, 0, 0);
+    else
+      c.distortion = cv::Vec<double, 5>(rng.uniform(-0.4, 0.2), rng.uniform(-0.2, 0.2), rng.uniform(-2e-3, 2e-3),
+                                        rng.uniform(-2e-3, 2e-3), rng.uniform(-0.05, 0.05));
+    std::vector<cv::Point2d> px, theirs;
+    for (int i = 0; i < 500; ++i) px.emplace_back(rng.uniform(-50.0, 690.0), rng.uniform(-50.0, 530.0));
+    cv::undistortPoints(px, theirs, c.camera_matrix, c.distortion);
+    for (size_t i = 0; i < px.size(); ++i) {
+      const cv::Point2d ours = c.Undistort(px[i]);
+      ASSERT_EQ(ours.x, theirs[i].x) << "camera " << cam << " pixel " << px[i];
+      ASSERT_EQ(ours.y, theirs[i].y) << "camera " << cam << " pixel " << px[i];
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 10000);
 }
 
 }  // namespace
