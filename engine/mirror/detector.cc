@@ -16,6 +16,14 @@ double MsSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+// Writes the time from its construction to its end into `ms`.
+struct StageTimer {
+  double& ms;
+  Clock::time_point t0 = Clock::now();
+  explicit StageTimer(double& out) : ms(out) {}
+  ~StageTimer() { ms = MsSince(t0); }
+};
+
 // Sobel 3x3 answers a step of d grey levels with 4 d.
 constexpr double kSobelPerGrey = 4.0;
 
@@ -685,6 +693,7 @@ void CameraDetector::LowResLines() {
   LineFrame frame{f, {(f - 1) * 0.5, (f - 1) * 0.5}};
   st.low_pairs = PairReflections(st.low_joined, geometry_ ? &*geometry_ : nullptr, frame, po);
   st.stage_ms[static_cast<int>(Stage::kPairs)] = MsSince(t);
+  const StageTimer windows_timer(st.stage_ms[static_cast<int>(Stage::kWindows)]);  // to the end, whichever return
 
   // Fingers: two paired edges, parallel-ish, a finger's width apart, ending
   // at about the same place. Each gets a high-resolution window.

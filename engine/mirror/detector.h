@@ -39,10 +39,13 @@ struct Detection {
   int window = -1;           // index into DetectorStages::rois / low_fingers
 };
 
-// kHighResEdges: grey, Sobel, Canny, skin and lines over the box around all
-// windows; kTips: each window's edges refined, its area grown, its tip tested.
-enum class Stage { kLowRes, kInterest, kEdges, kLines, kPairs, kHighResEdges, kTips, kCount };
-inline constexpr const char* kStageNames[] = {"downscale", "interest", "edges", "lines", "pairs", "high-res edges", "tips"};
+// kWindows: the low-resolution fingers (paired, single-edge, unreflected,
+// lone-edge and rounded-end windows); kHighResEdges: grey, Sobel, Canny,
+// skin and lines over the box around all windows; kTips: each window's edges
+// refined, its area grown, its tip tested.
+enum class Stage { kLowRes, kInterest, kEdges, kLines, kPairs, kWindows, kHighResEdges, kTips, kCount };
+inline constexpr const char* kStageNames[] = {"downscale", "interest", "edges",          "lines",
+                                              "pairs",     "windows",  "high-res edges", "tips"};
 
 // A finger as the low-resolution pass sees it: two edges with reflections,
 // a finger's width apart.
