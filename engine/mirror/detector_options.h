@@ -39,10 +39,10 @@ struct DetectorOptions {
   double track_frames = 1;             // a finger is looked for again where it was, for this many frames without other evidence
   double track_move_fraction = 0.5;    // ... and its tip may have moved this fraction of the finger's width
   // --- high resolution, inside the interest regions ---
-  double roi_pad_px = 24;              // high-resolution window around each low-resolution pair
+  double roi_pad_px = 16;              // high-resolution window around each low-resolution pair (its rise above the edges' end is at most 3x)
   double max_noise_grey = 2.5;         // sensor noise (sigma) above which a window is smoothed before Canny and the fill
-  double canny_low_grey = 6;           // Canny hysteresis thresholds (Sobel 3x3 magnitude / 4)
-  double canny_high_grey = 14;
+  double canny_low_grey = 5;           // Canny hysteresis thresholds (Sobel 3x3 magnitude / 4)
+  double canny_high_grey = 20;
   double max_slope_deg = 50;           // lines further than this from the mirror direction are dropped
   double fill_step_grey = 6;           // the finger's own area grows from inside it to neighbours this close in colour
   double max_cap_fraction = 0.85;      // a tenth of its width above its lowest point a rounded end spans at most this of the finger
