@@ -802,7 +802,14 @@ void CameraDetector::LowResLines() {
       if (finger.left.X(y_end) > finger.right.X(y_end)) std::swap(finger.left, finger.right);
       finger.width_px = finger.right.X(y_end) - finger.left.X(y_end);
       finger.unreflected = true;
-      add_window(finger, y_end + 1.5 * finger.width_px);
+      // Where the end and the reflection's place below it (1.5 widths and
+      // the margin) run off the image's lower border, the two edges are
+      // nearly always the scene's own mirror image running down to the
+      // border: on five sessions such windows grew no area but once in 500
+      // frames, yet were a third of all windows' pixels. No window.
+      const double reflection_top = y_end + 1.5 * finger.width_px;
+      if (cvCeil(reflection_top + pad) >= bounds.height) continue;
+      add_window(finger, reflection_top);
     }
     // One unpaired edge over the display with no partner (a finger at the
     // image's border, or whose other side matches the background): a finger
