@@ -155,5 +155,41 @@ TEST(FillFinger, APartSplitOffByShadingJoinsTheArea) {
   EXPECT_NEAR(merged->bottom.y, 90.5, 1.0);
 }
 
+// The tip finder's flood fill is cv::floodFill's (4-connected, floating
+// range, mask only): the same area, box, mask and mean colour on random grey
+// and colour images, smooth and rough, with random barriers.
+TEST(FloodFill4, FillsWhatCvFloodFillFills) {
+  cv::RNG rng(1);
+  int compared = 0;
+  for (int t = 0; t < 600; ++t) {
+    const int cn = t % 2 ? 3 : 1;
+    cv::Mat img(30 + t % 17, 40 + t % 13, CV_8UC(cn));
+    rng.fill(img, cv::RNG::UNIFORM, 0, 40 + t % 200);
+    if (t % 3 == 0) cv::GaussianBlur(img, img, cv::Size(5, 5), 1.5);
+    cv::Mat mask(img.rows + 2, img.cols + 2, CV_8U, cv::Scalar(1)), r(img.size(), CV_8U);
+    cv::Mat inner = mask(cv::Rect(1, 1, img.cols, img.rows));
+    rng.fill(r, cv::RNG::UNIFORM, 0, 100);
+    inner.setTo(0);
+    inner.setTo(1, r < 10);
+    const cv::Point seed(rng.uniform(0, img.cols), rng.uniform(0, img.rows));
+    if (inner.at<uint8_t>(seed)) continue;
+    const double step = rng.uniform(1.0, 12.0);
+    cv::Mat theirs = mask.clone(), ours = mask.clone();
+    cv::Rect box;
+    const int area = cv::floodFill(img, theirs, seed, cv::Scalar(), &box, cv::Scalar::all(step), cv::Scalar::all(step),
+                                   4 | cv::FLOODFILL_MASK_ONLY | (255 << 8));
+    std::vector<cv::Point> filled;
+    const Flood f = FloodFill4(img, ours, seed, step, 255, filled);
+    ASSERT_EQ(f.area, area) << "case " << t;
+    ASSERT_EQ(f.box, box) << "case " << t;
+    ASSERT_EQ(cv::countNonZero(theirs != ours), 0) << "case " << t;
+    ASSERT_EQ(static_cast<int>(filled.size()), area);
+    const cv::Scalar mean = cv::mean(img, theirs(cv::Rect(1, 1, img.cols, img.rows)) == 255);
+    for (int c = 0; c < cn; ++c) EXPECT_EQ(f.sum[c] * (1.0 / f.area), mean[c]) << "case " << t;
+    ++compared;
+  }
+  EXPECT_GT(compared, 500);
+}
+
 }  // namespace
 }  // namespace mt::mirror
