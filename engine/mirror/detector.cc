@@ -146,10 +146,6 @@ namespace {
 // finger's area, 128 = a try, 2 = a rejected try.
 cv::Rect Inner(const cv::Rect& roi) { return {1, 1, roi.width, roi.height}; }
 
-}  // namespace
-
-namespace {
-
 template <int kChannels>
 void FloodFillN(const cv::Mat& window, uint8_t* m0, std::ptrdiff_t ms, int d, uint8_t value, std::vector<cv::Point>& filled,
                 Flood& out) {
@@ -481,14 +477,10 @@ double MeanInside(const cv::Mat& low, const cv::Mat& mask, cv::Point origin, int
   return n ? sum / n : 0.0;
 }
 
-// Sobel gradients and Canny of an 8-bit image (grey or BGR); grey is where a
-// BGR image's grey goes (outputs of the right size are written in place).
-void GradientsAndCanny(const cv::Mat& image, double low, double high, cv::Mat& grey, cv::Mat& dx, cv::Mat& dy,
-                       cv::Mat& edges) {
-  if (image.channels() == 3)
-    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  else
-    grey = image;
+// Sobel gradients and Canny of an 8-bit grey image (outputs of the right
+// size are written in place).
+void GradientsAndCanny(const cv::Mat& grey, double low, double high, cv::Mat& dx, cv::Mat& dy, cv::Mat& edges) {
+  CV_Assert(grey.type() == CV_8U);
   // Isolated: grey may be a view of a larger buffer; what lies outside it is not this image.
   cv::Sobel(grey, dx, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
   cv::Sobel(grey, dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
@@ -515,7 +507,8 @@ std::vector<EdgeLine> CannyLines(const cv::Mat& edges, const cv::Mat& dx, cv::Po
 
 namespace {
 
-// DownscaleGrey with the full-resolution grey in `grey` (reused between frames).
+// The image at 1/factor of each side (area average), with its full-resolution
+// grey left in `grey` (reused between frames; the high-resolution pass uses it).
 cv::Mat DownscaleGreyInto(const cv::Mat& image, int factor, cv::Mat& grey) {
   // Grey first: OpenCV's area resize of 8-bit grey by an integer factor has a
   // vectorised path; of BGR it measured six times slower (detector_bench).
@@ -532,11 +525,6 @@ cv::Mat DownscaleGreyInto(const cv::Mat& image, int factor, cv::Mat& grey) {
 }
 
 }  // namespace
-
-cv::Mat DownscaleGrey(const cv::Mat& image, int factor) {
-  cv::Mat grey;
-  return DownscaleGreyInto(image, factor, grey);
-}
 
 CameraDetector::CameraDetector(DetectorOptions options, std::optional<MirrorGeometry> geometry, int factor)
     : options_(options), geometry_(std::move(geometry)), factor_(factor) {
@@ -911,16 +899,15 @@ void CameraDetector::HighRes(const cv::Mat& image) {
   // In the detector's buffers (no allocation, no fresh pages, once the first
   // frame has sized them): views of the box.
   Buffers& b = buffers_;
-  for (cv::Mat* m : {&b.box_grey, &b.box_skin, &b.box_edges}) m->create(image.size(), CV_8U);
+  for (cv::Mat* m : {&b.box_skin, &b.box_edges}) m->create(image.size(), CV_8U);
   for (cv::Mat* m : {&b.box_dx, &b.box_dy}) m->create(image.size(), CV_16S);
-  cv::Mat all_grey = b.box_grey(all), all_dx = b.box_dx(all), all_dy = b.box_dy(all), all_edges = b.box_edges(all),
-          all_skin = b.box_skin(all);
+  cv::Mat all_dx = b.box_dx(all), all_dy = b.box_dy(all), all_edges = b.box_edges(all), all_skin = b.box_skin(all);
   const bool skin = image.channels() == 3 && options_.skin_area > 0.5;
   // ... and the lines once: the box's lines, each window takes those it holds.
   std::vector<EdgeLine> all_lines;
   if (all.area() > 0) {
-    // The frame's grey is already in buffers_.grey (the downscale made it).
-    GradientsAndCanny(buffers_.grey(all), canny_low, canny_high, all_grey, all_dx, all_dy, all_edges);
+    // The frame's grey is already in b.grey (the downscale made it).
+    GradientsAndCanny(b.grey(all), canny_low, canny_high, all_dx, all_dy, all_edges);
     if (skin) SkinMask(image(all), options_, all_skin);
     for (const EdgeLine& l : CannyLines(all_edges, all_dx, all.tl(), lo, jo, geometry, options_.max_slope_deg)) {
       st.high_lines.push_back(l);
@@ -947,9 +934,14 @@ void CameraDetector::HighRes(const cv::Mat& image) {
       cv::Mat smoothed, grey;
       cv::medianBlur(image(roi), smoothed, 3);
       window = smoothed;
-      dx = cv::Mat(), dy = cv::Mat(), edges = cv::Mat();  // not into the box's buffers: other windows share them
-      GradientsAndCanny(window, canny_low, canny_high, grey, dx, dy, edges);
-      if (skin) window_skin = cv::Mat(), SkinMask(window, options_, window_skin);
+      if (window.channels() == 3)
+        cv::cvtColor(window, grey, cv::COLOR_BGR2GRAY);
+      else
+        grey = window;
+      // Not into the box's buffers: other windows share them.
+      dx = cv::Mat(), dy = cv::Mat(), edges = cv::Mat(), window_skin = cv::Mat();
+      GradientsAndCanny(grey, canny_low, canny_high, dx, dy, edges);
+      if (skin) SkinMask(window, options_, window_skin);
       for (const EdgeLine& l : CannyLines(edges, dx, roi.tl(), lo, jo, geometry, options_.max_slope_deg))
         if (l.y1 - l.y0 >= lo.min_rows) own_lines.push_back(l);
       lines = &own_lines;

@@ -192,12 +192,9 @@ class CameraDetector {
   // between frames: allocating them per frame cost more in page faults than
   // Canny itself (detector_bench).
   struct Buffers {
-    cv::Mat grey, box_grey, box_dx, box_dy, box_edges, box_skin;
+    cv::Mat grey, box_dx, box_dy, box_edges, box_skin;  // grey: the whole frame's; box_*: views of the box
   } buffers_;
   DetectorStages stages_;
 };
-
-// Grey image at 1/factor of each side (area average).
-cv::Mat DownscaleGrey(const cv::Mat& image, int factor);
 
 }  // namespace mt::mirror
