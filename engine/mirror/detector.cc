@@ -988,7 +988,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     st.roi_fill.back() = fill->mask;
     st.roi_bottom.back() = fill->bottom;
     outcome = WindowOutcome::kFlatEnd;
-    if (fill->cap_fraction > options_.max_cap_fraction) continue;
+    if (fill->cap_fraction > options_.max_cap_fraction || fill->cap_fraction < options_.min_cap_fraction) continue;
     // A rounded end's lowest point lies between the edges; a corner where
     // one edge meets a background band lies on that edge.
     const double inset = std::min(fill->bottom.x - left.X(fill->bottom.y), right.X(fill->bottom.y) - fill->bottom.x);

@@ -65,8 +65,9 @@ TEST(CameraDetector, DISABLED_FindsSimulatedFingertips) {
 }
 
 // What the pipeline does reach today, as a floor that catches a regression:
-// on the default simulated session recall 0.89, precision 0.65, median
-// 1.12 px (0.86, 0.62 with the earlier 24 px window margin and Canny 6/14;
+// on the default simulated session recall 0.89, precision 0.76, median
+// 1.10 px (0.89, 0.65 before a slanted cut was told from a rounded end;
+// 0.86, 0.62 with the earlier 24 px window margin and Canny 6/14;
 // before lone-edge windows 0.75, 0.70; before the finger's own area found
 // the tip 0.24, 0.06, 0.86 px; before it had to be skin 0.64, 0.50, 1.20 px).
 TEST(CameraDetector, HoldsItsMeasuredAccuracyOnTheDefaultSession) {
@@ -75,7 +76,7 @@ TEST(CameraDetector, HoldsItsMeasuredAccuracyOnTheDefaultSession) {
   DetectionScore s = RunSession(session, false);
   std::printf("recall %.3f precision %.3f median %.2f px\n", s.Recall(), s.Precision(), s.MedianErrorPx());
   EXPECT_GE(s.Recall(), 0.85);
-  EXPECT_GE(s.Precision(), 0.62);
+  EXPECT_GE(s.Precision(), 0.72);
   EXPECT_LE(s.MedianErrorPx(), 1.5);
 }
 

@@ -49,6 +49,7 @@ TEST(FillFinger, CrossesTheBandItHidesAndEndsAtTheRoundedEnd) {
   EXPECT_NEAR(fill->bottom.y, 90.5, 0.5);  // between row 90 (finger) and 91 (background)
   EXPECT_GT(fill->width_fraction, 0.8);
   EXPECT_LT(fill->cap_fraction, 0.6);    // round: narrow just above its lowest point
+  EXPECT_GT(fill->cap_fraction, DetectorOptions{}.min_cap_fraction);  // ... but not a point
 }
 
 TEST(FillFinger, AFlatEndedBandIsNotARoundedEnd) {
@@ -61,6 +62,22 @@ TEST(FillFinger, AFlatEndedBandIsNotARoundedEnd) {
   ASSERT_TRUE(fill);
   EXPECT_NEAR(fill->bottom.y, 70.5, 0.5);
   EXPECT_GT(fill->cap_fraction, 0.85);  // the detector's default max_cap_fraction
+}
+
+TEST(FillFinger, ASlantedCutIsNotARoundedEnd) {
+  // A band whose lower border slants across the corridor (a finger lying
+  // across the corridor's background edges, a beam behind): the area ends in
+  // a point, narrower above its lowest point than any rounded end.
+  Window w;
+  const std::vector<cv::Point> band = {{0, 30}, {99, 30}, {99, 100}, {0, 50}};
+  cv::fillConvexPoly(w.image, band, cv::Scalar(150, 120, 90));
+  w.Finish();
+  auto fill = FillFinger(w.image, w.edges, w.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25,
+                         6);
+  ASSERT_TRUE(fill);
+  EXPECT_NEAR(fill->bottom.x, 61, 1.5);  // the corner at the lower end of the slant
+  EXPECT_LT(fill->cap_fraction, DetectorOptions{}.min_cap_fraction);
+  EXPECT_LT(fill->cap_fraction, DetectorOptions{}.max_cap_fraction);  // the flat-end test alone would take it
 }
 
 TEST(FillFinger, NoEndInsideTheWindowIsNoTip) {
