@@ -688,6 +688,7 @@ void CameraDetector::LowResLines() {
   struct Candidate {
     int a, b;
     double cost;
+    double width_mm = 0;
   };
   std::vector<Candidate> candidates, unreflected;
   const MirrorGeometry* geometry = geometry_ ? &*geometry_ : nullptr;
@@ -775,14 +776,16 @@ void CameraDetector::LowResLines() {
         const double width_mm = width_px / std::max(1e-9, geometry->PxPerMm(*g));
         if (width_mm < options_.min_finger_width_mm || width_mm > options_.max_finger_width_mm) continue;
         const double mid = 0.5 * (options_.min_finger_width_mm + options_.max_finger_width_mm);
-        unreflected.push_back({i, j, angle / (2 * options_.pair_angle_deg) + std::abs(width_mm - mid) / mid});
+        unreflected.push_back({i, j, angle / (2 * options_.pair_angle_deg) + std::abs(width_mm - mid) / mid, width_mm});
       }
     }
     std::sort(unreflected.begin(), unreflected.end(), [](const auto& a, const auto& b) { return a.cost < b.cost; });
     std::vector<char> line_used(nl, 0);
+    std::vector<double> used_width_mm(nl, 0);
     for (const auto& c : unreflected) {
       if (line_used[c.a] || line_used[c.b]) continue;
       line_used[c.a] = line_used[c.b] = 1;
+      used_width_mm[c.a] = used_width_mm[c.b] = c.width_mm;
       LowResFinger finger;
       finger.left = Scaled(st.low_joined[c.a], f);
       finger.right = Scaled(st.low_joined[c.b], f);
@@ -804,7 +807,11 @@ void CameraDetector::LowResLines() {
     // of typical width on either side of it; skin decides which.
     for (int i = 0; i < nl && options_.lone_edge_windows > 0.5; ++i) {
       const EdgeLine& la = st.low_joined[i];
-      if (in_pair[i] || line_used[i] || (la.y1 - la.y0) * f < min_len) continue;
+      if (in_pair[i] || (la.y1 - la.y0) * f < min_len) continue;
+      // An edge the unreflected pairing took stays lone when that pair is
+      // far from a typical finger's width (the edge and some other edge
+      // a hand's width away): the finger may be on either side of it.
+      if (line_used[i] && std::abs(used_width_mm[i] - typical_mm) <= options_.lone_edge_width_tolerance * typical_mm) continue;
       const cv::Point2d end(la.X(la.y1) * f + o, la.y1 * f + o);
       const auto g0 = geometry->GlassPoint(end);
       if (!g0) continue;

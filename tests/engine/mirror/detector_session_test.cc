@@ -49,7 +49,7 @@ DetectionScore RunSession(const std::string& dir, bool verbose) {
 
 // Issue 4's target (>= 95% recall and precision within 6 px, median <= 1.5 px).
 // NOT MET YET, so disabled rather than weakened: on the default simulated
-// session the pipeline measures recall 0.89, precision 0.65, median 1.12 px
+// session the pipeline measures recall 0.90, precision 0.73, median 1.10 px
 // (README "2D finger detection"). Run it by hand with
 // --gtest_also_run_disabled_tests (MT_DETECT_SESSION=dir to score a session,
 // MT_VERBOSE=1 for per-frame misses).
@@ -65,8 +65,10 @@ TEST(CameraDetector, DISABLED_FindsSimulatedFingertips) {
 }
 
 // What the pipeline does reach today, as a floor that catches a regression:
-// on the default simulated session recall 0.89, precision 0.76, median
-// 1.10 px (0.89, 0.65 before a slanted cut was told from a rounded end;
+// on the default simulated session recall 0.90, precision 0.73, median
+// 1.10 px (0.89, 0.76 before an edge of an unreflected pair far from a
+// finger's width was tried as a lone edge too; 0.89, 0.65 before a slanted
+// cut was told from a rounded end;
 // 0.86, 0.62 with the earlier 24 px window margin and Canny 6/14;
 // before lone-edge windows 0.75, 0.70; before the finger's own area found
 // the tip 0.24, 0.06, 0.86 px; before it had to be skin 0.64, 0.50, 1.20 px).
@@ -75,8 +77,8 @@ TEST(CameraDetector, HoldsItsMeasuredAccuracyOnTheDefaultSession) {
   sim::WriteMirrorSession(session, sim::MirrorSessionOptions{});
   DetectionScore s = RunSession(session, false);
   std::printf("recall %.3f precision %.3f median %.2f px\n", s.Recall(), s.Precision(), s.MedianErrorPx());
-  EXPECT_GE(s.Recall(), 0.85);
-  EXPECT_GE(s.Precision(), 0.72);
+  EXPECT_GE(s.Recall(), 0.87);
+  EXPECT_GE(s.Precision(), 0.70);
   EXPECT_LE(s.MedianErrorPx(), 1.5);
 }
 

@@ -1,0 +1,69 @@
+// The low-resolution windows on a constructed frame: which fingers the
+// high-resolution pass gets to look at.
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/mirror/detector.h"
+#include "engine/sim/rig.h"
+
+namespace mt::mirror {
+namespace {
+
+// A thin finger (10 mm) standing on the glass without a reflection (dim
+// glass), its left side against a dark background, its right side the same
+// grey as the wall behind it (no edge there), and 33 mm to the right of its
+// left edge a dark cupboard: the finger's one edge and the cupboard's make a
+// pair of unreflected edges whose middle lies off the finger. (Their width
+// is taken where the glass lies a width lower, closer to the camera: 33 mm
+// there reads as 16 mm, within the default tolerance; the test sets its own.)
+struct Scene {
+  cv::Mat image{480, 640, CV_8UC3, cv::Scalar(75, 80, 85)};  // the glass below
+  cv::Point2d tip;
+};
+
+Scene ThinFingerBesideCupboard(const MirrorGeometry& g) {
+  Scene s;
+  const cv::Point3d foot(260, 120, 0);
+  s.tip = g.camera().Project(foot);
+  const double ppm = g.PxPerMm(foot);
+  const int x_left = cvRound(s.tip.x - 5 * ppm), x_cupboard = cvRound(s.tip.x + 28 * ppm);
+  const int r = cvRound(5 * ppm), y_tip = cvRound(s.tip.y);
+  const cv::Scalar wall(126, 126, 126), dark(40, 40, 40), skin(90, 110, 170);  // skin's grey is the wall's
+  cv::rectangle(s.image, cv::Point(0, 0), cv::Point(639, y_tip), wall, cv::FILLED);
+  // The dark background and the cupboard end where the rounded end begins (the
+  // finger's edge ends there; below, only the wall behind the tip).
+  cv::rectangle(s.image, cv::Point(0, 0), cv::Point(x_left - 1, y_tip - r), dark, cv::FILLED);
+  cv::rectangle(s.image, cv::Point(x_cupboard, 0), cv::Point(639, y_tip - r), dark, cv::FILLED);
+  cv::rectangle(s.image, cv::Point(x_left, 0), cv::Point(x_left + 2 * r, y_tip - r), skin, cv::FILLED);
+  cv::circle(s.image, cv::Point(x_left + r, y_tip - r), r, skin, cv::FILLED);
+  return s;
+}
+
+int DetectionsNear(const DetectorStages& st, const cv::Point2d& p, double radius) {
+  int n = 0;
+  for (const Detection& d : st.detections) n += cv::norm(d.tip_px - p) < radius;
+  return n;
+}
+
+TEST(CameraDetectorWindows, AnEdgeOfAnUnreflectedPairIsAlsoTriedAsALoneEdge) {
+  sim::Rig rig = sim::MakeRig(sim::RigOptions{});
+  MirrorGeometry g(rig.cameras[0], rig.display);
+  Scene s = ThinFingerBesideCupboard(g);
+  ASSERT_GT(g.PxPerMm({260, 120, 0}), 1.0);
+  DetectorOptions o;
+  o.lone_edge_width_tolerance = 0;  // every edge of an unreflected pair is also tried alone
+  CameraDetector det(o, g);
+  const DetectorStages& st = det.Process(s.image);
+  EXPECT_EQ(DetectionsNear(st, s.tip, 6), 1);
+  bool lone = false;
+  for (const LowResFinger& f : st.low_fingers) lone |= f.unreflected && f.single_edge && f.roi.contains(s.tip);
+  EXPECT_TRUE(lone);
+  // Without: the pair's window grows nothing (its seed lies between the
+  // finger and the cupboard) and the finger is lost.
+  o.lone_edge_width_tolerance = 1;
+  CameraDetector old(o, g);
+  EXPECT_EQ(DetectionsNear(old.Process(s.image), s.tip, 6), 0);
+}
+
+}  // namespace
+}  // namespace mt::mirror
