@@ -45,7 +45,12 @@ TrackRun Run(const TrackArgs& a, bool want_score) {
     cal = s.calibration;
   if (!cal) throw InputError(a.session + "/calibration.yaml", "", "no calibration: calibrate first or pass --calibration");
   pipeline::MirrorPipelineOptions po;
-  if (!a.settings.empty()) po.detector = pipeline::ReadSettings(a.settings).detector;
+  if (!a.settings.empty()) {
+    const pipeline::Settings settings = pipeline::ReadSettings(a.settings);
+    po.detector = settings.detector;
+    po.correspondence = settings.correspondence;
+    po.tracker = settings.tracker;
+  }
   pipeline::MirrorPipeline pipe(*cal, s.info.cameras, po);
   std::unique_ptr<TuioSender> tuio;
   if (!a.tuio.empty()) tuio = std::make_unique<TuioSender>(a.tuio, cal->display);
@@ -169,7 +174,7 @@ int RunEval(const TrackArgs& a) {
 void AddCommon(CLI::App* cmd, TrackArgs& a) {
   cmd->add_option("session", a.session, "Mirror session directory")->required();
   cmd->add_option("--calibration", a.calibration, "Calibration file (default: the session's calibration.yaml)");
-  cmd->add_option("--settings", a.settings, "Settings file (YAML; its \"detector\" section)");
+  cmd->add_option("--settings", a.settings, "Settings file (YAML; its \"detector\", \"correspondence\" and \"tracker\" sections, e.g. tracker: touch_mm)");
   cmd->add_option("--oracle-views", a.oracle_noise_px,
                   "Diagnostic: take the 2D tips from groundtruth_cameras.csv with this much noise (px) instead of the "
                   "detector, to measure the 3D stages alone")

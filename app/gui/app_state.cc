@@ -173,7 +173,10 @@ void AppState::Detect(bool rerun) {
   if (!calibration_ || rerun) return;
   if (!tracker_) {
     try {
-      tracker_ = std::make_unique<pipeline::MirrorPipeline>(*calibration_, camera_names_, pipeline::MirrorPipelineOptions{});
+      pipeline::MirrorPipelineOptions po;
+      po.correspondence = correspondence_options_;
+      po.tracker = tracker_options_;
+      tracker_ = std::make_unique<pipeline::MirrorPipeline>(*calibration_, camera_names_, po);
     } catch (const std::exception&) {
       return;  // a camera without calibration: no 3D
     }
@@ -189,6 +192,16 @@ void AppState::SetDetectorOptions(const mirror::DetectorOptions& o) {
   detector_options_ = o;
   for (auto& d : detectors_) d->SetOptions(o);
   Detect(true);
+}
+
+void AppState::SetTrackingOptions(const stereo::CorrespondenceOptions& c, const track::TrackerOptions& t) {
+  c.Check();
+  t.Check();
+  correspondence_options_ = c;
+  tracker_options_ = t;
+  tracker_.reset();  // made again with them on the next frame
+  tracks_.clear();
+  track_trails_.clear();
 }
 
 mirror::DetectionScore AppState::FrameScore() const {

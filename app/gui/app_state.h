@@ -101,6 +101,11 @@ class AppState {
   const mirror::DetectorOptions& detector_options() const { return detector_options_; }
   // New options: the paused frame is detected again at once.
   void SetDetectorOptions(const mirror::DetectorOptions& o);
+  // The 3D stages' options (correspondence, tracker: touch threshold,
+  // hysteresis, gates): the tracks start afresh with them from the next frame.
+  const stereo::CorrespondenceOptions& correspondence_options() const { return correspondence_options_; }
+  const track::TrackerOptions& tracker_options() const { return tracker_options_; }
+  void SetTrackingOptions(const stereo::CorrespondenceOptions& c, const track::TrackerOptions& t);
   StageOverlays overlays;
   // Detections against the ground truth marks of this frame (6 px).
   mirror::DetectionScore FrameScore() const;
@@ -174,6 +179,8 @@ class AppState {
   std::vector<std::vector<TipMark>> marks_;
   std::vector<TipInDisplay> tips_;
   mirror::DetectorOptions detector_options_;
+  stereo::CorrespondenceOptions correspondence_options_;
+  track::TrackerOptions tracker_options_;
   std::vector<std::unique_ptr<mirror::CameraDetector>> detectors_;
   std::unique_ptr<pipeline::MirrorPipeline> tracker_;  // the 3D stages on the detections shown
   std::vector<track::TrackedTip> tracks_;

@@ -1,4 +1,6 @@
 #include <cstdio>
+#include <span>
+#include <string>
 #include <iterator>
 #include <utility>
 
@@ -7,6 +9,30 @@
 #include "engine/pipeline/settings.h"
 
 namespace mt::gui {
+
+namespace {
+// One slider per row of an option table, its meaning as the tooltip; true
+// when one moved. section: "" for the detector's (their rectangles keyed by
+// name), else the settings section, which also keeps apart names that two
+// tables share (display_margin_mm).
+template <class Options>
+bool Sliders(Options& opts, std::span<const OptionInfo<Options>> table, const std::string& section, AppState& app) {
+  bool changed = false;
+  ImGui::PushID(section.c_str());
+  for (const auto& info : table) {
+    float v = static_cast<float>(opts.*info.field);
+    if (ImGui::SliderFloat(info.name, &v, static_cast<float>(info.min), static_cast<float>(info.max), "%.3g")) {
+      opts.*info.field = v;
+      changed = true;
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s (%s)", info.meaning, info.unit);
+    app.slider_rects[section.empty() ? std::string(info.name) : section + "." + info.name] = {ImGui::GetItemRectMin(),
+                                                                                            ImGui::GetItemRectMax()};
+  }
+  ImGui::PopID();
+  return changed;
+}
+}  // namespace
 
 void DrawTuningPanel(AppState& app, ImVec2 pos, ImVec2 size) {
   BeginFixedPanel("Tuning", pos, size);
@@ -36,19 +62,10 @@ void DrawTuningPanel(AppState& app, ImVec2 pos, ImVec2 size) {
     }
   }
   ImGui::Separator();
-  // A slider per threshold, from the engine's option table.
+  // A slider per threshold, from the engine's option tables.
   mirror::DetectorOptions opts = app.detector_options();
-  bool changed = false;
   ImGui::PushItemWidth(size.x * 0.42f);
-  for (const auto& info : mirror::DetectorOptionTable()) {
-    float v = static_cast<float>(opts.*info.field);
-    if (ImGui::SliderFloat(info.name, &v, static_cast<float>(info.min), static_cast<float>(info.max), "%.3g")) {
-      opts.*info.field = v;
-      changed = true;
-    }
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s (%s)", info.meaning, info.unit);
-    app.slider_rects[info.name] = {ImGui::GetItemRectMin(), ImGui::GetItemRectMax()};
-  }
+  const bool changed = Sliders(opts, mirror::DetectorOptionTable(), "", app);
   ImGui::PopItemWidth();
   if (changed) {
     try {
@@ -58,13 +75,35 @@ void DrawTuningPanel(AppState& app, ImVec2 pos, ImVec2 size) {
       app.tuning_message = e.what();
     }
   }
-  if (ImGui::Button("Reset to defaults")) app.SetDetectorOptions(mirror::DetectorOptions{});
+  // The 3D stages: correspondence and the tracker (touch threshold).
+  if (ImGui::CollapsingHeader("3D: correspondence and tracker")) {
+    stereo::CorrespondenceOptions c = app.correspondence_options();
+    track::TrackerOptions t = app.tracker_options();
+    ImGui::PushItemWidth(size.x * 0.42f);
+    const bool c_changed = Sliders(c, stereo::CorrespondenceOptionTable(), "correspondence", app);
+    const bool t_changed = Sliders(t, track::TrackerOptionTable(), "tracker", app);
+    ImGui::PopItemWidth();
+    if (c_changed || t_changed) {
+      try {
+        app.SetTrackingOptions(c, t);
+        app.tuning_message = "3D options changed: tracks start afresh";
+      } catch (const std::invalid_argument& e) {
+        app.tuning_message = e.what();
+      }
+    }
+  }
+  if (ImGui::Button("Reset to defaults")) {
+    app.SetDetectorOptions(mirror::DetectorOptions{});
+    app.SetTrackingOptions(stereo::CorrespondenceOptions{}, track::TrackerOptions{});
+  }
   ImGui::InputText("##settings", app.settings_path, sizeof app.settings_path);
   ImGui::SameLine();
   if (ImGui::Button("Save")) {
     try {
       pipeline::Settings s = app.settings;
       s.detector = app.detector_options();
+      s.correspondence = app.correspondence_options();
+      s.tracker = app.tracker_options();
       pipeline::WriteSettings(app.settings_path, s);
       app.settings = s;
       app.tuning_message = std::string("saved ") + app.settings_path;
@@ -77,6 +116,7 @@ void DrawTuningPanel(AppState& app, ImVec2 pos, ImVec2 size) {
     try {
       app.settings = pipeline::ReadSettings(app.settings_path);
       app.SetDetectorOptions(app.settings.detector);
+      app.SetTrackingOptions(app.settings.correspondence, app.settings.tracker);
       app.tuning_message = std::string("loaded ") + app.settings_path;
     } catch (const std::exception& e) {
       app.tuning_message = e.what();

@@ -8,6 +8,8 @@ Settings ReadSettings(const std::string& path) {
   cv::FileStorage fs = OpenSettingsFile(path);
   Settings s;
   s.detector = ReadSettingsSection(fs, path, "detector", mirror::DetectorOptionTable());
+  s.correspondence = ReadSettingsSection(fs, path, "correspondence", stereo::CorrespondenceOptionTable());
+  s.tracker = ReadSettingsSection(fs, path, "tracker", track::TrackerOptionTable());
   s.hand = ReadSettingsSection(fs, path, "hand", hand::HandOptionTable());
   return s;
 }
@@ -15,6 +17,8 @@ Settings ReadSettings(const std::string& path) {
 void WriteSettings(const std::string& path, const Settings& s) {
   cv::FileStorage fs = StartSettingsFile();
   WriteSettingsSection(fs, "detector", s.detector, mirror::DetectorOptionTable());
+  WriteSettingsSection(fs, "correspondence", s.correspondence, stereo::CorrespondenceOptionTable());
+  WriteSettingsSection(fs, "tracker", s.tracker, track::TrackerOptionTable());
   WriteSettingsSection(fs, "hand", s.hand, hand::HandOptionTable());
   FinishSettingsFile(path, fs);
 }

@@ -11,10 +11,25 @@
 
 namespace mt::stereo {
 
+namespace {
+using O = CorrespondenceOptions;
+const CorrespondenceOptionInfo kTable[] = {
+    {"cell_mm", "mm", "Display grid cell: a tip in one camera matches one in another only if both can lie over the same cell", &O::cell_mm, 1, 500},
+    {"max_height_mm", "mm", "The display volume's top: a hypothesis higher above the glass is out of bounds", &O::max_height_mm, 1, 500},
+    {"min_height_mm", "mm", "... and its bottom (below the glass: noise allows a little)", &O::min_height_mm, -100, 0},
+    {"display_margin_mm", "mm", "... and a hypothesis may lie this far beyond the display's edges", &O::display_margin_mm, 0, 500},
+    {"max_ray_gap_mm", "mm", "Two cameras' rays that miss each other by more do not meet in a fingertip", &O::max_ray_gap_mm, 0.1, 100},
+    {"max_reprojection_px", "px", "A 3D tip whose projections lie further from its detections is not one", &O::max_reprojection_px, 0.1, 50},
+    {"history_gate_mm", "mm", "A track's predicted position within this pulls a hypothesis (trajectory history)", &O::history_gate_mm, 0, 500},
+    {"occlusion_px", "px", "A camera that sees no tip where a hypothesis projects, but one this near it, may just not see it (hidden)", &O::occlusion_px, 0, 640},
+};
+}  // namespace
+
+std::span<const CorrespondenceOptionInfo> CorrespondenceOptionTable() { return kTable; }
+
 void CorrespondenceOptions::Check() const {
-  if (!(cell_mm > 0) || !(max_height_mm > min_height_mm) || !(max_ray_gap_mm > 0) || !(max_reprojection_px > 0) ||
-      display_margin_mm < 0 || history_gate_mm < 0)
-    throw std::invalid_argument("correspondence options: sizes must be positive and max_height above min_height");
+  // The ranges keep the volume's top (>= 1 mm) above its bottom (<= 0).
+  CheckOptionRanges(*this, CorrespondenceOptionTable());
 }
 
 namespace {

@@ -14,12 +14,14 @@
 // lowest total cost is found exactly (branch and bound).
 
 #include <optional>
+#include <span>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "engine/core/camera.h"
 #include "engine/core/display.h"
+#include "engine/core/option_table.h"
 
 namespace mt::stereo {
 
@@ -38,8 +40,14 @@ struct CorrespondenceOptions {
   double max_reprojection_px = 4;
   double history_gate_mm = 30;    // a predicted track position within this pulls a hypothesis
   double occlusion_px = 40;       // a camera silent about a point this near one of its tips may just not see it
+  // Throws std::invalid_argument naming the first field out of its range.
   void Check() const;
 };
+
+// Every threshold of correspondence with its unit, meaning and range: the
+// settings file's "correspondence" section and the GUI's sliders.
+using CorrespondenceOptionInfo = OptionInfo<CorrespondenceOptions>;
+std::span<const CorrespondenceOptionInfo> CorrespondenceOptionTable();
 
 struct Fingertip3d {
   cv::Point3d point_in_display;   // mm

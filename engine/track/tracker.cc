@@ -7,11 +7,28 @@
 
 namespace mt::track {
 
+namespace {
+using O = TrackerOptions;
+const TrackerOptionInfo kTable[] = {
+    {"touch_mm", "mm", "A fingertip at or below this height above the glass touches (the spec's default 3 mm)", &O::touch_mm, 0, 50},
+    {"hysteresis_mm", "mm", "... and a touch ends only above touch_mm + this, so it does not flicker", &O::hysteresis_mm, 0, 20},
+    {"gate_mm", "mm", "A 3D fingertip further than this from a track's prediction is not that track's", &O::gate_mm, 1, 200},
+    {"angle_weight_mm_per_deg", "mm/deg", "A finger's direction disagreeing with a track's counts like this much distance per degree (ranks candidates, never vetoes)", &O::angle_weight_mm_per_deg, 0, 5},
+    {"max_missed_frames", "frames", "A track not seen for longer ends; until then a tip that comes back keeps its id", &O::max_missed_frames, 0, 300},
+    {"report_missed_frames", "frames", "A track not seen is reported, by its prediction, for at most this many frames", &O::report_missed_frames, 0, 300},
+    {"confirm_frames", "frames", "A new track is reported once seen this many frames in a row", &O::confirm_frames, 1, 30},
+    {"smoothing", "0..1", "Weight of each measurement in a track's position, velocity and angles (1: no smoothing)", &O::smoothing, 0.01, 1},
+    {"coast_decay", "0..1", "A track not seen keeps this fraction of its velocity each frame (a finger that vanished has more often stopped than flown on)", &O::coast_decay, 0, 1},
+    {"min_separation_mm", "mm", "Two fingertips closer than this are one tip seen twice (a finger is about 16 mm thick)", &O::min_separation_mm, 0, 50},
+};
+}  // namespace
+
+std::span<const TrackerOptionInfo> TrackerOptionTable() { return kTable; }
+
 void TrackerOptions::Check() const {
-  if (!(touch_mm >= 0) || !(hysteresis_mm >= 0) || !(gate_mm > 0) || max_missed_frames < 0 || report_missed_frames < 0 ||
-      confirm_frames < 1 || !(min_separation_mm >= 0) ||
-      !(smoothing > 0 && smoothing <= 1) || !(coast_decay >= 0 && coast_decay <= 1))
-    throw std::invalid_argument("tracker options out of range");
+  CheckOptionRanges(*this, TrackerOptionTable());
+  if (report_missed_frames > max_missed_frames)
+    throw std::invalid_argument("report_missed_frames: must not exceed max_missed_frames");
 }
 
 void DirectionAngles(const cv::Vec3d& d, double* yaw_deg, double* pitch_deg) {

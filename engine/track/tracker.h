@@ -7,11 +7,13 @@
 // does not flicker.
 
 #include <optional>
+#include <span>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "engine/core/camera.h"
+#include "engine/core/option_table.h"
 #include "engine/stereo/correspondence.h"
 
 namespace mt::track {
@@ -21,14 +23,20 @@ struct TrackerOptions {
   double hysteresis_mm = 1.5;     // ... and released only above touch_mm + this
   double gate_mm = 25;            // a measurement farther than this from a track's prediction is not it
   double angle_weight_mm_per_deg = 0.3;  // direction disagreement counts like this much distance
-  int max_missed_frames = 30;     // a track not seen for longer ends (its id is kept until then)
-  int report_missed_frames = 3;   // ... but it is reported, by prediction, only this long
-  int confirm_frames = 2;         // a new track is reported after this many frames in a row
+  double max_missed_frames = 30;  // a track not seen for longer ends (its id is kept until then)
+  double report_missed_frames = 3;  // ... but it is reported, by prediction, only this long
+  double confirm_frames = 2;      // a new track is reported after this many frames in a row
   double smoothing = 0.6;         // weight of the measurement in each update (0..1]
   double coast_decay = 0.5;       // a track not seen this frame keeps this fraction of its velocity [0..1]
   double min_separation_mm = 10;  // two fingertips' lowest points are further apart (a finger is ~16 mm thick): closer is one tip seen twice
+  // Throws std::invalid_argument naming the first field out of its range.
   void Check() const;
 };
+
+// Every threshold of the tracker with its unit, meaning and range: the
+// settings file's "tracker" section and the GUI's sliders come from it.
+using TrackerOptionInfo = OptionInfo<TrackerOptions>;
+std::span<const TrackerOptionInfo> TrackerOptionTable();
 
 struct TrackedTip {
   int id = 0;

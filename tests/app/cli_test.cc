@@ -371,6 +371,34 @@ TEST(CliTrack, ASessionWithACorruptAndAMissingFrameIsTrackedToItsEnd) {
   }
 }
 
+TEST(CliTrack, TheTouchThresholdIsASetting) {
+  // The same tracks with the spec's 3 mm and with a settings file raising
+  // the touch threshold above every height this session's fingers hover at:
+  // hover rows become touch rows, the tracks stay the same.
+  const auto dir = mt::testing::TempDir() / "s";
+  ASSERT_EQ(Exec("simulate --out " + dir.string() + " --frames 60 --seed 2").code, 0);
+  mt::testing::WriteText(dir / "touch.yaml", "%YAML:1.0\n---\ntracker:\n   touch_mm: 50\n");
+  const std::string plain = (dir / "plain.csv").string(), raised = (dir / "raised.csv").string();
+  ASSERT_EQ(Exec("track " + dir.string() + " --oracle-views 0.5 --out " + plain).code, 0);
+  const CmdResult r = Exec("track " + dir.string() + " --oracle-views 0.5 --out " + raised + " --settings " +
+                           (dir / "touch.yaml").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto a = mt::ReadCsvRows<mt::TrackRow>(plain), b = mt::ReadCsvRows<mt::TrackRow>(raised);
+  ASSERT_EQ(a.size(), b.size());
+  int hover = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].id, b[i].id);
+    EXPECT_EQ(b[i].state, "touch");
+    hover += a[i].state == "hover";
+  }
+  EXPECT_GT(hover, 0);
+  // A threshold out of range names file and field.
+  mt::testing::WriteText(dir / "bad.yaml", "%YAML:1.0\n---\ntracker:\n   touch_mm: -2\n");
+  const CmdResult bad = Exec("track " + dir.string() + " --out " + raised + " --settings " + (dir / "bad.yaml").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("bad.yaml: tracker.touch_mm"), std::string::npos) << bad.err;
+}
+
 TEST(CliTrack, ABrokenCalibrationExitsTwoNamingIt) {
   const auto dir = mt::testing::TempDir();
   ASSERT_EQ(Exec("simulate --out " + (dir / "s").string() + " --frames 2").code, 0);

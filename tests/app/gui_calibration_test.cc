@@ -265,5 +265,31 @@ TEST(GuiTuning, MovingASliderChangesTheDetectionsOnThePausedFrame) {
   EXPECT_LT(count(), before);        // fewer edges at a higher threshold
 }
 
+TEST(GuiTuning, TheTrackersTouchThresholdIsATuningOption) {
+  Gui gui;  // the GL context the panes' textures need
+  AppState app(Offscreen());
+  auto touching = [&](int from, int to) {
+    int touch = 0, all = 0;
+    for (int f = from; f < to; ++f) {
+      app.Seek(f);
+      for (const auto& t : app.tracks()) touch += t.touching, ++all;
+    }
+    return std::make_pair(touch, all);
+  };
+  const auto [touch_before, all_before] = touching(30, 60);
+  ASSERT_GT(all_before, 0);
+  ASSERT_LT(touch_before, all_before);  // some tips hover at the spec's 3 mm
+  track::TrackerOptions t = app.tracker_options();
+  t.touch_mm = 50;
+  app.SetTrackingOptions(app.correspondence_options(), t);
+  EXPECT_TRUE(app.tracks().empty());  // the tracks start afresh
+  const auto [touch_after, all_after] = touching(60, 90);
+  ASSERT_GT(all_after, 0);
+  EXPECT_EQ(touch_after, all_after);
+  t.touch_mm = -1;
+  EXPECT_THROW(app.SetTrackingOptions(app.correspondence_options(), t), std::invalid_argument);
+  EXPECT_EQ(app.tracker_options().touch_mm, 50);
+}
+
 }  // namespace
 }  // namespace mt::gui
