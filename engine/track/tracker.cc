@@ -19,7 +19,7 @@ const TrackerOptionInfo kTable[] = {
     {"confirm_frames", "frames", "A new track is reported once seen this many frames in a row", &O::confirm_frames, 1, 30},
     {"smoothing", "0..1", "Weight of each measurement in a track's position, velocity and angles (1: no smoothing)", &O::smoothing, 0.01, 1},
     {"coast_decay", "0..1", "A track not seen keeps this fraction of its velocity each frame (a finger that vanished has more often stopped than flown on)", &O::coast_decay, 0, 1},
-    {"min_separation_mm", "mm", "Two fingertips closer than this are one tip seen twice (a finger is about 16 mm thick)", &O::min_separation_mm, 0, 50},
+    {"min_separation_mm", "mm", "Two fingertips closer than this are one tip seen twice (a finger is about 16 mm thick; correspondence offers a second hypothesis of one tip up to about 12 mm off)", &O::min_separation_mm, 0, 50},
 };
 }  // namespace
 

@@ -28,7 +28,7 @@ struct TrackerOptions {
   double confirm_frames = 2;      // a new track is reported after this many frames in a row
   double smoothing = 0.6;         // weight of the measurement in each update (0..1]
   double coast_decay = 0.5;       // a track not seen this frame keeps this fraction of its velocity [0..1]
-  double min_separation_mm = 10;  // two fingertips' lowest points are further apart (a finger is ~16 mm thick): closer is one tip seen twice
+  double min_separation_mm = 13;  // two fingertips' lowest points are further apart (a finger is ~16 mm thick): closer is one tip seen twice
   // Throws std::invalid_argument naming the first field out of its range.
   void Check() const;
 };

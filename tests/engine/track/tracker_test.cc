@@ -16,15 +16,16 @@ stereo::Fingertip3d Tip(double x, double y, double z, std::optional<double> yaw_
   return t;
 }
 
-// One fingertip offered twice by correspondence in most frames, 2.5 mm apart,
-// the second with a wrong direction; returns the ids reported per frame.
-std::vector<std::vector<int>> TwoHypotheses(TrackerOptions options) {
+// One fingertip offered twice by correspondence in most frames, `apart` mm
+// apart (along x), the second with a wrong direction; returns the ids
+// reported per frame.
+std::vector<std::vector<int>> TwoHypotheses(TrackerOptions options, double apart = 2.5) {
   FingertipTracker tracker(options);
   std::vector<std::vector<int>> ids;
   for (int f = 0; f < 20; ++f) {
     const double x = 100 + f;
     std::vector<stereo::Fingertip3d> m = {Tip(x, 50, 10, 80)};
-    if (f % 3 != 0) m.push_back(Tip(x + 2.5, 51, 8, -50));
+    if (f % 3 != 0) m.push_back(Tip(x + apart, 50, 10, -50));
     ids.emplace_back();
     for (const auto& t : tracker.Update(f / 30.0, m)) ids.back().push_back(t.id);
   }
@@ -32,13 +33,17 @@ std::vector<std::vector<int>> TwoHypotheses(TrackerOptions options) {
 }
 
 TEST(FingertipTracker, TwoHypothesesOfOneTipAreOneTrack) {
-  std::set<int> seen;
-  const auto ids = TwoHypotheses({});
-  for (size_t f = 2; f < ids.size(); ++f) {
-    ASSERT_EQ(ids[f].size(), 1u) << "frame " << f;
-    seen.insert(ids[f][0]);
+  // 2.5 mm, and 12 mm (where end to end the id switches were: two tracks on
+  // one tip, 11-12 mm apart, trading it) apart.
+  for (double apart : {2.5, 12.0}) {
+    std::set<int> seen;
+    const auto ids = TwoHypotheses({}, apart);
+    for (size_t f = 2; f < ids.size(); ++f) {
+      ASSERT_EQ(ids[f].size(), 1u) << "frame " << f << ", " << apart << " mm apart";
+      seen.insert(ids[f][0]);
+    }
+    EXPECT_EQ(seen.size(), 1u) << apart << " mm apart";
   }
-  EXPECT_EQ(seen.size(), 1u);
   // Without the separation rule the second hypothesis becomes a ghost track.
   TrackerOptions no_rule;
   no_rule.min_separation_mm = 0;
