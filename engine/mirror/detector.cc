@@ -808,9 +808,13 @@ void CameraDetector::LowResLines() {
     for (int i = 0; i < nl && options_.lone_edge_windows > 0.5; ++i) {
       const EdgeLine& la = st.low_joined[i];
       if (in_pair[i] || (la.y1 - la.y0) * f < min_len) continue;
-      // An edge the unreflected pairing took stays lone when that pair is
-      // far from a typical finger's width (the edge and some other edge
-      // a hand's width away): the finger may be on either side of it.
+      // An edge the unreflected pairing took is tried alone too when that
+      // pair's width is far from a typical finger's: such a pair is often a
+      // finger's one visible edge and some other edge, its middle (where its
+      // window's area is seeded) off the finger, which may lie on either
+      // side of the edge. (The width is measured where the glass lies a
+      // width below the pair's end, which compresses wide pairs: 42 mm
+      // between two edges can read as 18 mm.)
       if (line_used[i] && std::abs(used_width_mm[i] - typical_mm) <= options_.lone_edge_width_tolerance * typical_mm) continue;
       const cv::Point2d end(la.X(la.y1) * f + o, la.y1 * f + o);
       const auto g0 = geometry->GlassPoint(end);
