@@ -902,6 +902,30 @@ void CameraDetector::HighRes(const cv::Mat& image) {
   jo.strength_ratio = 1e9;
 
   const auto t_edges = Clock::now();
+  const bool skin = image.channels() == 3 && options_.skin_area > 0.5;
+  // A window of one edge and a guessed other (single-edge, lone-edge) keeps
+  // its edges as they are, so where its area would be seeded is known now:
+  // when that pixel and its neighbours are not skin, the area cannot start
+  // (FillFinger) and the window is not looked at. Most of them lie on the
+  // wrong side of their edge.
+  if (skin) {
+    auto seed_off_skin = [&](const LowResFinger& f) {
+      const double y_end = std::max(f.left.y1, f.right.y1);
+      const double width = f.right.X(y_end) - f.left.X(y_end);
+      if (width < 3) return false;  // "too narrow", as before
+      const double ys = y_end - 0.6 * width;
+      const cv::Point seed(cvRound(0.5 * (f.left.X(ys) + f.right.X(ys))), cvRound(ys));
+      if (!f.roi.contains(seed)) return true;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const cv::Point q(std::clamp(seed.x + dx, 0, image.cols - 1), std::clamp(seed.y + dy, 0, image.rows - 1));
+          const cv::Vec3b& c = image.at<cv::Vec3b>(q);
+          if (IsSkinColour<float>(c[0], c[1], c[2], options_)) return false;
+        }
+      return true;
+    };
+    std::erase_if(st.low_fingers, [&](const LowResFinger& f) { return f.single_edge && seed_off_skin(f); });
+  }
   // Windows overlap (the sum of their areas is often twice their union):
   // gradients and Canny once over the box around them all, each window a view.
   cv::Rect all;
@@ -913,7 +937,6 @@ void CameraDetector::HighRes(const cv::Mat& image) {
   for (cv::Mat* m : {&b.box_skin, &b.box_edges}) m->create(image.size(), CV_8U);
   for (cv::Mat* m : {&b.box_dx, &b.box_dy}) m->create(image.size(), CV_16S);
   cv::Mat all_dx = b.box_dx(all), all_dy = b.box_dy(all), all_edges = b.box_edges(all), all_skin = b.box_skin(all);
-  const bool skin = image.channels() == 3 && options_.skin_area > 0.5;
   // ... and the lines once: the box's lines, each window takes those it holds.
   std::vector<EdgeLine> all_lines;
   if (all.area() > 0) {
