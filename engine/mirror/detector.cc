@@ -818,10 +818,17 @@ void CameraDetector::LowResLines() {
       if (line_used[i] && std::abs(used_width_mm[i] - typical_mm) <= options_.lone_edge_width_tolerance * typical_mm) continue;
       const cv::Point2d end(la.X(la.y1) * f + o, la.y1 * f + o);
       const auto g0 = geometry->GlassPoint(end);
-      if (!g0) continue;
-      const double width_px = typical_mm * geometry->PxPerMm(*g0);
-      const auto g = geometry->GlassPoint(end + cv::Point2d(0, width_px));
-      if (!g || !geometry->display().Contains(g->x, g->y, options_.display_margin_mm)) continue;
+      double width_px = g0 ? typical_mm * geometry->PxPerMm(*g0) : 0;
+      const auto g = g0 ? geometry->GlassPoint(end + cv::Point2d(0, width_px)) : std::nullopt;
+      if (!g || !geometry->display().Contains(g->x, g->y, options_.display_margin_mm)) {
+        // No glass under it over the display: a finger hovering over the
+        // display's far part still may be, if the ray passes through the
+        // volume it can hover in (its width from the middle of that part).
+        if (options_.hover_volume_windows < 0.5) continue;
+        const auto v = geometry->VolumePoint(end, options_.max_hover_mm, options_.display_margin_mm);
+        if (!v) continue;
+        width_px = typical_mm * geometry->PxPerMm(*v);
+      }
       if (std::abs(la.AngleDeg() - geometry->MirrorDirectionDegFast(end)) > options_.max_slope_deg) continue;
       const EdgeLine edge = Scaled(la, f);
       for (int side = -1; side <= 1; side += 2) {

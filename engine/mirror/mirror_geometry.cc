@@ -71,6 +71,26 @@ std::optional<cv::Point3d> MirrorGeometry::GlassPoint(const cv::Point2d& px) con
   return cv::Point3d(p[0], p[1], 0.0);
 }
 
+std::optional<cv::Point3d> MirrorGeometry::VolumePoint(const cv::Point2d& px, double max_height_mm, double margin_mm) const {
+  const cv::Vec3d d = camera_.RayInDisplay(px);
+  // The ray's parameter s >= 0 where each coordinate lies within its bounds.
+  double s0 = 0, s1 = 1e7;
+  const double lo[3] = {-margin_mm, -margin_mm, 0.0};
+  const double hi[3] = {display_.width_mm + margin_mm, display_.height_mm + margin_mm, max_height_mm};
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-12) {
+      if (center_[k] < lo[k] || center_[k] > hi[k]) return std::nullopt;
+      continue;
+    }
+    double a = (lo[k] - center_[k]) / d[k], b = (hi[k] - center_[k]) / d[k];
+    if (a > b) std::swap(a, b);
+    s0 = std::max(s0, a), s1 = std::min(s1, b);
+  }
+  if (s0 > s1) return std::nullopt;
+  const cv::Vec3d p = center_ + 0.5 * (s0 + s1) * d;
+  return cv::Point3d(p[0], p[1], p[2]);
+}
+
 double MirrorGeometry::MirrorDirectionDeg(const cv::Point2d& px) const {
   auto g = GlassPoint(px);
   if (!g) return 0.0;

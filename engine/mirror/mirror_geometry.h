@@ -31,6 +31,12 @@ class MirrorGeometry {
   std::optional<MirrorPoint> Triangulate(const cv::Point2d& finger_px, const cv::Point2d& reflection_px) const;
   // Where the ray through px meets the glass; nullopt when it does not go down.
   std::optional<cv::Point3d> GlassPoint(const cv::Point2d& px) const;
+  // The middle of the part of the ray through px that lies in the volume a
+  // hovering fingertip can be in: over the display (grown by margin_mm), at
+  // most max_height_mm above the glass; nullopt when the ray misses it. At a
+  // low camera a tip hovering over the display's far part is seen above the
+  // horizon, or where the ray meets the glass beyond the display.
+  std::optional<cv::Point3d> VolumePoint(const cv::Point2d& px, double max_height_mm, double margin_mm) const;
   // Image direction of "straight down into the glass" at the glass point
   // under px, as an angle from the image vertical (deg, same sign convention
   // as EdgeLine::AngleDeg).

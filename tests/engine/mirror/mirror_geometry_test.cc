@@ -22,6 +22,27 @@ TEST(MirrorGeometry, TipAndReflectionGiveTheTipFromOneCamera) {
   }
 }
 
+TEST(MirrorGeometry, VolumePointFindsATipHoveringWhereTheRayMissesTheGlass) {
+  sim::Rig rig = sim::MakeRig(sim::RigOptions{});
+  for (const CameraModel& cam : rig.cameras) {
+    MirrorGeometry g(cam, rig.display);
+    const cv::Vec3d c = cam.CenterInDisplay();
+    // Over the display, 35 mm up, as far from this camera as the display goes.
+    const cv::Point3d tip(c[0] < 260 ? 500 : 20, c[1] < 160 ? 310 : 15, 35);
+    const cv::Point2d px = cam.Project(tip);
+    const auto glass = g.GlassPoint(px);
+    EXPECT_TRUE(!glass || !rig.display.Contains(glass->x, glass->y, 15)) << cam.name << ": the ray misses the display's glass";
+    const auto v = g.VolumePoint(px, 40, 15);
+    ASSERT_TRUE(v) << cam.name;
+    EXPECT_GE(v->z, 0);
+    EXPECT_LE(v->z, 40 + 1e-9);
+    EXPECT_TRUE(rig.display.Contains(v->x, v->y, 15 + 1e-9));
+    EXPECT_LT(cv::norm(cam.Project(*v) - px), 1e-3) << "on the ray (undistortion iterates)";
+    // A ray high over everything misses the volume.
+    EXPECT_FALSE(g.VolumePoint(cam.Project(cv::Point3d(tip.x, tip.y, 400)), 40, 15)) << cam.name;
+  }
+}
+
 TEST(MirrorGeometry, GlassPointAndMirrorDirection) {
   sim::Rig rig = sim::MakeRig(sim::RigOptions{});
   const CameraModel& cam = rig.cameras[0];
