@@ -339,6 +339,14 @@ double StepBelow(const cv::Mat& dy, int bottom_row, int col) {
   return best + (den < 0 ? std::clamp(0.5 * (g0 - g2) / den, -0.5, 0.5) : 0.0);
 }
 
+// Where a finger's area is seeded (full-resolution pixel): between its
+// edges, 0.6 widths above where they end. FillFinger grows from it; the
+// high-resolution pass tests it first for windows whose edges it keeps.
+cv::Point AreaSeed(const EdgeLine& left, const EdgeLine& right, double y_end, double width_px) {
+  const double ys = y_end - 0.6 * width_px;
+  return {cvRound(0.5 * (left.X(ys) + right.X(ys))), cvRound(ys)};
+}
+
 int CountValue(const cv::Mat& mask, int row, int value) {
   const uint8_t* m = mask.ptr<uint8_t>(row + 1) + 1;
   int n = 0;
@@ -365,8 +373,7 @@ std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, cons
       for (int x = a; x <= b; ++x) m[x] = (e[x] | (s[x] ^ 255)) ? 1 : 0;
     }
   }
-  const double ys = y_end - 0.6 * width_px;
-  const cv::Point seed(cvRound(0.5 * (left.X(ys) + right.X(ys))) - roi.x, cvRound(ys) - roi.y);
+  const cv::Point seed = AreaSeed(left, right, y_end, width_px) - roi.tl();
   if (seed.x < 0 || seed.y < 0 || seed.x >= roi.width || seed.y >= roi.height) return std::nullopt;
   if (mask.at<uint8_t>(seed.y + 1, seed.x + 1)) return std::nullopt;
   // Scratch for the flood fills' pixel lists, kept between calls (a window's
@@ -920,8 +927,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
       const double y_end = std::max(f.left.y1, f.right.y1);
       const double width = f.right.X(y_end) - f.left.X(y_end);
       if (width < 3) return false;  // "too narrow", as before
-      const double ys = y_end - 0.6 * width;
-      const cv::Point seed(cvRound(0.5 * (f.left.X(ys) + f.right.X(ys))), cvRound(ys));
+      const cv::Point seed = AreaSeed(f.left, f.right, y_end, width);
       if (!f.roi.contains(seed)) return true;
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
