@@ -484,6 +484,28 @@ double MeanInside(const cv::Mat& low, const cv::Mat& mask, cv::Point origin, int
   return n ? sum / n : 0.0;
 }
 
+}  // namespace
+
+double EdgeSupport(const cv::Mat& mask, cv::Point origin, const EdgeLine& edge, int side, double tolerance_px) {
+  const int r0 = std::max(0, cvCeil(edge.y0) - origin.y), r1 = std::min(mask.rows - 1, cvFloor(edge.y1) - origin.y);
+  int rows = 0, along = 0;
+  for (int r = r0; r <= r1; ++r) {
+    const uint8_t* m = mask.ptr<uint8_t>(r);
+    int x = -1;
+    if (side < 0) {
+      for (int c = 0; c < mask.cols && x < 0; ++c) if (m[c]) x = c;
+    } else {
+      for (int c = mask.cols - 1; c >= 0 && x < 0; --c) if (m[c]) x = c;
+    }
+    if (x < 0) continue;
+    ++rows;
+    along += std::abs(x + origin.x - edge.X(r + origin.y)) <= tolerance_px;
+  }
+  return rows ? static_cast<double>(along) / rows : 0.0;
+}
+
+namespace {
+
 // Sobel gradients and Canny of an 8-bit grey image (outputs of the right
 // size are written in place).
 void GradientsAndCanny(const cv::Mat& grey, double low, double high, cv::Mat& dx, cv::Mat& dy, cv::Mat& edges) {
@@ -844,6 +866,7 @@ void CameraDetector::LowResLines() {
         finger.left = finger.right = edge;
         (side < 0 ? finger.left : finger.right).b += side * width_px;
         finger.single_edge = finger.unreflected = true;
+        finger.seen_side = -side;
         add_window(finger, end.y + 1.5 * width_px);
       }
     }
@@ -864,6 +887,7 @@ void CameraDetector::LowResLines() {
       finger.left = finger.right = edge;
       (side < 0 ? finger.left : finger.right).b += side * finger.width_px;
       finger.single_edge = true;
+      finger.seen_side = -side;
       add_window(finger, p.reflection_end_px.y);
     }
   }
@@ -1041,6 +1065,13 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     const double inset = std::min(fill->bottom.x - left.X(fill->bottom.y), right.X(fill->bottom.y) - fill->bottom.x);
     if (inset < options_.min_tip_inset_fraction * width_px) continue;
     outcome = WindowOutcome::kBackground;
+    // One edge seen: the area must run along it (the scene behind, grown
+    // from the guessed side, ends elsewhere). The edge is the low-resolution
+    // line's: half a low-resolution pixel and one more of tolerance.
+    if (finger.single_edge && options_.min_edge_support > 0 &&
+        EdgeSupport(fill->mask, roi.tl(), finger.seen_side < 0 ? left : right, finger.seen_side, 0.5 * factor_ + 2) <
+            options_.min_edge_support)
+      continue;
     if (!st.change.empty() && MeanInside(st.change, fill->mask, roi.tl(), factor_) < options_.min_change_grey) continue;
     // Shading changes brightness, not chromaticity: the area's mean colour
     // tells skin from the wood, glass and walls behind it. With skin_area

@@ -54,6 +54,7 @@ struct LowResFinger {
   EdgeLine left, right;                  // full-resolution coordinates
   double width_px = 0;
   bool single_edge = false;              // the other edge is a guess of typical width
+  int seen_side = 0;                     // single_edge: which edge was seen, left (-1) or right (+1)
   bool from_cup = false;                 // no paired edges: a rounded lower end of a low-resolution curve
   bool unreflected = false;              // two edges a finger's width apart whose reflections were not found
   bool from_track = false;               // last frame's finger, looked at again where it was
@@ -150,6 +151,12 @@ struct Fill {
 std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
                                const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step,
                                const cv::Mat& skin = cv::Mat(), double merge_chroma = 0);
+
+// Of the rows of an area (a mask placed at `origin`, full resolution) that
+// lie within an edge's rows, the fraction whose outermost pixel on `side`
+// (-1 left, +1 right) lies within tolerance_px of the edge: a finger's area
+// runs along the edge it was found by. 0 when no row does.
+double EdgeSupport(const cv::Mat& mask, cv::Point origin, const EdgeLine& edge, int side, double tolerance_px);
 
 class CameraDetector {
  public:

@@ -39,6 +39,7 @@ const DetectorOptionInfo kTable[] = {
     {"max_cap_fraction", "ratio", "A finger ends in a rounded end: a tenth of its width above its lowest point its area spans at most this fraction of its width (a flat end is a background band the corridor cuts)", &O::max_cap_fraction, 0.1, 2},
     {"min_cap_fraction", "ratio", "... and at least this fraction (a rounded end is half a circle, 0.6 of the width there; a slanted cut across a finger, where a band behind or the window's corridor crosses it, ends in a point)", &O::min_cap_fraction, 0, 1},
     {"min_tip_inset_fraction", "ratio", "The tip lies at least this fraction of the finger's width inside its edges (a corner where one edge meets a background band is not a rounded end)", &O::min_tip_inset_fraction, 0, 0.5},
+    {"min_edge_support", "ratio", "A finger found by one edge (the other a guess): at least this fraction of its area's rows beside that edge end on it (the scene behind, a pillar or the heel of the hand, does not; 0: off)", &O::min_edge_support, 0, 1},
     {"min_change_grey", "grey", "The finger's area differs on average at least this much from the background (it is not the scene behind)", &O::min_change_grey, 0, 128},
     {"min_skin_r", "r", "The finger's area is skin: its mean normalised red R/(R+G+B) is at least this (colour cameras; 0 and 1: off)", &O::min_skin_r, 0, 1},
     {"max_skin_r", "r", "... and at most this", &O::max_skin_r, 0, 1},

@@ -175,6 +175,32 @@ TEST(FillFinger, APartSplitOffByShadingJoinsTheArea) {
 // The tip finder's flood fill is cv::floodFill's (4-connected, floating
 // range, mask only): the same area, box, mask and mean colour on random grey
 // and colour images, smooth and rough, with random barriers.
+// A finger found by one edge, the other a guess: its area's side runs along
+// the seen edge; the scene behind, grown from the guessed side (a pillar
+// beside the edge), does not.
+TEST(EdgeSupport, AFingersAreaRunsAlongTheEdgeItWasFoundBy) {
+  Window w = FingerOverBand();
+  auto fill = FillFinger(w.image, w.edges, w.dy, cv::Rect(0, 0, 100, 120), Vertical(38, 10, 78), Vertical(62, 10, 78), 78,
+                         24, 12);
+  ASSERT_TRUE(fill.has_value());
+  EXPECT_GT(EdgeSupport(fill->mask, {0, 0}, Vertical(38, 10, 78), -1, 2), 0.9);
+  EXPECT_GT(EdgeSupport(fill->mask, {0, 0}, Vertical(62, 10, 78), +1, 2), 0.9);
+  // The same area placed in the frame at (200, 300): the edge's coordinates are the frame's.
+  EXPECT_GT(EdgeSupport(fill->mask, {200, 300}, Vertical(238, 310, 378), -1, 2), 0.9);
+  EXPECT_LT(EdgeSupport(fill->mask, {200, 300}, Vertical(38, 310, 378), -1, 2), 0.01);
+  // The guessed side's line, a width from the seen edge: nothing ends on it.
+  EXPECT_LT(EdgeSupport(fill->mask, {0, 0}, Vertical(14, 10, 78), -1, 2), 0.01);
+
+  // A pillar's area 8 px beside the edge; half of it along the edge.
+  cv::Mat pillar(120, 100, CV_8U, cv::Scalar(0));
+  pillar(cv::Rect(46, 0, 25, 79)).setTo(255);
+  EXPECT_LT(EdgeSupport(pillar, {0, 0}, Vertical(38, 10, 78), -1, 2), 0.01);
+  pillar(cv::Rect(38, 45, 8, 34)).setTo(255);  // rows 45..78 of the 69 beside the edge
+  EXPECT_NEAR(EdgeSupport(pillar, {0, 0}, Vertical(38, 10, 78), -1, 2), 34.0 / 69.0, 1e-9);
+  // No row beside the edge: none supports it.
+  EXPECT_EQ(EdgeSupport(pillar, {0, 0}, Vertical(38, 90, 110), -1, 2), 0.0);
+}
+
 TEST(FloodFill4, FillsWhatCvFloodFillFills) {
   cv::RNG rng(1);
   int compared = 0;
