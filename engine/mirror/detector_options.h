@@ -36,7 +36,8 @@ struct DetectorOptions {
   double unreflected_windows = 1;      // 1: also a window for two edges a finger's width apart without reflections
   double lone_edge_windows = 1;        // 1: an unpaired edge over the display with no partner is tried as a finger of typical width on either side
   double lone_edge_width_tolerance = 0.2;  // ... also one the unreflected pairing took, when that pair's width is further than this fraction from a typical finger's
-  double hover_volume_windows = 0;     // 1: ... also one whose ray meets no glass over the display but passes through the volume a tip hovers in (off: see README)
+  double hover_volume_windows = 1;     // 1: ... also one whose ray meets no glass over the display but passes through the volume a tip hovers in
+  double hover_min_lean_deg = 9;       // ... if it leans at least this far from the vertical there (the scene's uprights do not)
   double curve_end_windows = 1;        // 1: also a window at each rounded lower end of a low-resolution curve
   double track_frames = 1;             // a finger is looked for again where it was, for this many frames without other evidence
   double track_move_fraction = 0.5;    // ... and its tip may have moved this fraction of the finger's width

@@ -21,14 +21,14 @@ namespace mt::track {
 struct TrackerOptions {
   double touch_mm = 3.0;          // touching at or below this height (spec default)
   double hysteresis_mm = 1.5;     // ... and released only above touch_mm + this
-  double gate_mm = 25;            // a measurement farther than this from a track's prediction is not it
+  double gate_mm = 20;            // a measurement farther than this from a track's prediction is not it
   double angle_weight_mm_per_deg = 0.3;  // direction disagreement counts like this much distance
   double max_missed_frames = 30;  // a track not seen for longer ends (its id is kept until then)
   double report_missed_frames = 3;  // ... but it is reported, by prediction, only this long
   double confirm_frames = 2;      // a new track is reported after this many frames in a row
   double smoothing = 0.6;         // weight of the measurement in each update (0..1]
   double coast_decay = 0.5;       // a track not seen this frame keeps this fraction of its velocity [0..1]
-  double min_separation_mm = 13;  // two fingertips' lowest points are further apart (a finger is ~16 mm thick): closer is one tip seen twice
+  double min_separation_mm = 15;  // two fingertips' lowest points are further apart (a finger is ~16 mm thick): closer is one tip seen twice
   // Throws std::invalid_argument naming the first field out of its range.
   void Check() const;
 };

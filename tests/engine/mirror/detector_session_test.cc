@@ -65,8 +65,11 @@ TEST(CameraDetector, DISABLED_FindsSimulatedFingertips) {
 }
 
 // What the pipeline does reach today, as a floor that catches a regression:
-// on the default simulated session recall 0.90, precision 0.73, median
-// 1.10 px (0.89, 0.76 before an edge of an unreflected pair far from a
+// on the default simulated session recall 0.95, precision 0.68, median
+// 1.10 px (0.90, 0.79 before lone edges whose ray passes over the display
+// only in the hover volume were tried: fingers hovering over its far part;
+// 0.90, 0.73 before a single edge's area had to run along it; 0.89, 0.76
+// before an edge of an unreflected pair far from a
 // finger's width was tried as a lone edge too; 0.89, 0.65 before a slanted
 // cut was told from a rounded end;
 // 0.86, 0.62 with the earlier 24 px window margin and Canny 6/14;
@@ -77,8 +80,8 @@ TEST(CameraDetector, HoldsItsMeasuredAccuracyOnTheDefaultSession) {
   sim::WriteMirrorSession(session, sim::MirrorSessionOptions{});
   DetectionScore s = RunSession(session, false);
   std::printf("recall %.3f precision %.3f median %.2f px\n", s.Recall(), s.Precision(), s.MedianErrorPx());
-  EXPECT_GE(s.Recall(), 0.87);
-  EXPECT_GE(s.Precision(), 0.70);
+  EXPECT_GE(s.Recall(), 0.93);
+  EXPECT_GE(s.Precision(), 0.65);
   EXPECT_LE(s.MedianErrorPx(), 1.5);
 }
 
