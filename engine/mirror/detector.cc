@@ -1071,7 +1071,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     outcome = WindowOutcome::kBackground;
     // One edge seen: the area must run along it (the scene behind, grown
     // from the guessed side, ends elsewhere). The edge is the low-resolution
-    // line's: half a low-resolution pixel and one more of tolerance.
+    // line's: half a low-resolution pixel and two more of tolerance.
     if (finger.single_edge && options_.min_edge_support > 0 &&
         EdgeSupport(fill->mask, roi.tl(), finger.seen_side < 0 ? left : right, finger.seen_side, 0.5 * factor_ + 2) <
             options_.min_edge_support)

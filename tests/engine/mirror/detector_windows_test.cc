@@ -65,5 +65,43 @@ TEST(CameraDetectorWindows, AnEdgeOfAnUnreflectedPairIsAlsoTriedAsALoneEdge) {
   EXPECT_EQ(DetectionsNear(old.Process(s.image), s.tip, 6), 0);
 }
 
+// A skin-coloured bar on a wall (a window seeded off skin is not opened),
+// its lower end where a tip hovering 35 mm over the
+// display's far corner would be seen (the ray misses the display's glass but
+// passes through the hover volume), upright or leaning `lean_deg` (its lower
+// end staying put). Whether a lone-edge window is opened at that end.
+bool HoverWindowAtBarEnd(const MirrorGeometry& g, const cv::Point3d& hover, double lean_deg, DetectorOptions o) {
+  const cv::Point2d end = g.camera().Project(hover);
+  cv::Mat image(480, 640, CV_8UC3, cv::Scalar(126, 126, 126));
+  const double top = std::max(0.0, end.y - 120), dx = (end.y - top) * std::tan(lean_deg * CV_PI / 180);
+  const std::vector<cv::Point> bar = {cv::Point(cvRound(end.x - dx), cvRound(top)), cv::Point(cvRound(end.x - dx) + 60, cvRound(top)),
+                                      cv::Point(cvRound(end.x) + 60, cvRound(end.y)), cv::Point(cvRound(end.x), cvRound(end.y))};
+  cv::fillConvexPoly(image, bar, cv::Scalar(60, 80, 150));
+  CameraDetector det(o, g);
+  const DetectorStages& st = det.Process(image);
+  for (const LowResFinger& f : st.low_fingers)
+    if (f.unreflected && f.single_edge && f.roi.contains(end)) return true;
+  return false;
+}
+
+TEST(CameraDetectorWindows, AnUprightEdgeBeyondTheDisplayIsTheSceneNotAHoveringFinger) {
+  sim::Rig rig = sim::MakeRig(sim::RigOptions{});
+  MirrorGeometry g(rig.cameras[0], rig.display);
+  const cv::Vec3d c = rig.cameras[0].CenterInDisplay();
+  const cv::Point3d hover(c[0] < 260 ? 480 : 40, c[1] < 160 ? 300 : 20, 35);
+  const cv::Point2d px = g.camera().Project(hover);
+  ASSERT_TRUE(px.x > 80 && px.x < 560 && px.y > 40 && px.y < 440) << px;
+  const auto glass = g.GlassPoint(px);
+  ASSERT_TRUE(!glass || !rig.display.Contains(glass->x, glass->y, 15)) << "the ray misses the display's glass";
+  ASSERT_TRUE(g.VolumePoint(px, 40, 15)) << "... but passes through the hover volume";
+  DetectorOptions o;
+  EXPECT_FALSE(HoverWindowAtBarEnd(g, hover, 0, o)) << "upright: the scene behind";
+  EXPECT_TRUE(HoverWindowAtBarEnd(g, hover, 20, o)) << "leaning 20 deg: may be a finger";
+  o.hover_min_lean_deg = 0;
+  EXPECT_TRUE(HoverWindowAtBarEnd(g, hover, 0, o)) << "without the upright rule";
+  o.hover_volume_windows = 0;
+  EXPECT_FALSE(HoverWindowAtBarEnd(g, hover, 20, o)) << "without hover-volume windows";
+}
+
 }  // namespace
 }  // namespace mt::mirror

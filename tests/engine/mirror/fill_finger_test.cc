@@ -172,9 +172,6 @@ TEST(FillFinger, APartSplitOffByShadingJoinsTheArea) {
   EXPECT_NEAR(merged->bottom.y, 90.5, 1.0);
 }
 
-// The tip finder's flood fill is cv::floodFill's (4-connected, floating
-// range, mask only): the same area, box, mask and mean colour on random grey
-// and colour images, smooth and rough, with random barriers.
 // A finger found by one edge, the other a guess: its area's side runs along
 // the seen edge; the scene behind, grown from the guessed side (a pillar
 // beside the edge), does not.
@@ -201,6 +198,9 @@ TEST(EdgeSupport, AFingersAreaRunsAlongTheEdgeItWasFoundBy) {
   EXPECT_EQ(EdgeSupport(pillar, {0, 0}, Vertical(38, 90, 110), -1, 2), 0.0);
 }
 
+// The tip finder's flood fill is cv::floodFill's (4-connected, floating
+// range, mask only): the same area, box, mask and mean colour on random grey
+// and colour images, smooth and rough, with random barriers.
 TEST(FloodFill4, FillsWhatCvFloodFillFills) {
   cv::RNG rng(1);
   int compared = 0;
