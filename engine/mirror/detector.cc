@@ -846,6 +846,8 @@ void CameraDetector::LowResLines() {
       // between two edges can read as 18 mm.)
       if (line_used[i] && std::abs(used_width_mm[i] - typical_mm) <= options_.lone_edge_width_tolerance * typical_mm) continue;
       const cv::Point2d end(la.X(la.y1) * f + o, la.y1 * f + o);
+      const double lean_deg = std::abs(la.AngleDeg() - geometry->MirrorDirectionDegFast(end));
+      if (lean_deg > options_.max_slope_deg) continue;
       const auto g0 = geometry->GlassPoint(end);
       double width_px = g0 ? typical_mm * geometry->PxPerMm(*g0) : 0;
       const auto g = g0 ? geometry->GlassPoint(end + cv::Point2d(0, width_px)) : std::nullopt;
@@ -860,9 +862,8 @@ void CameraDetector::LowResLines() {
         // The scene behind stands upright: of the false tips these windows
         // found, two fifths lay on edges within 2 deg of the vertical, of
         // the true ones a twelfth.
-        if (std::abs(la.AngleDeg() - geometry->MirrorDirectionDegFast(end)) < options_.hover_min_lean_deg) continue;
+        if (lean_deg < options_.hover_min_lean_deg) continue;
       }
-      if (std::abs(la.AngleDeg() - geometry->MirrorDirectionDegFast(end)) > options_.max_slope_deg) continue;
       const EdgeLine edge = Scaled(la, f);
       for (int side = -1; side <= 1; side += 2) {
         LowResFinger finger;
