@@ -555,6 +555,31 @@ cv::Mat DownscaleGreyInto(const cv::Mat& image, int factor, cv::Mat& grey) {
 
 }  // namespace
 
+namespace {
+
+// The windows in groups that share pixels: the boxes around each group,
+// merged until no two boxes overlap (a group's box can reach a window of
+// another group).
+std::vector<cv::Rect> WindowGroups(const std::vector<LowResFinger>& fingers) {
+  std::vector<cv::Rect> boxes;
+  for (const LowResFinger& f : fingers)
+    if (f.roi.area() > 0) boxes.push_back(f.roi);
+  for (bool merged = true; merged;) {
+    merged = false;
+    for (size_t i = 0; i < boxes.size() && !merged; ++i)
+      for (size_t j = i + 1; j < boxes.size(); ++j)
+        if ((boxes[i] & boxes[j]).area() > 0) {
+          boxes[i] |= boxes[j];
+          boxes.erase(boxes.begin() + static_cast<std::ptrdiff_t>(j));
+          merged = true;
+          break;
+        }
+  }
+  return boxes;
+}
+
+}  // namespace
+
 CameraDetector::CameraDetector(DetectorOptions options, std::optional<MirrorGeometry> geometry, int factor)
     : options_(options), geometry_(std::move(geometry)), factor_(factor) {
   options_.Check();
@@ -969,23 +994,24 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     std::erase_if(st.low_fingers, [&](const LowResFinger& f) { return f.single_edge && seed_off_skin(f); });
   }
   // Windows overlap (the sum of their areas is often twice their union):
-  // gradients and Canny once over the box around them all, each window a view.
-  cv::Rect all;
-  for (const LowResFinger& finger : st.low_fingers) all = all.area() ? (all | finger.roi) : finger.roi;
+  // gradients and Canny once over each group of overlapping windows (the
+  // box around the group), each window a view. Groups, not one box around
+  // all: two hands far apart leave most of the frame between them.
+  const std::vector<cv::Rect> groups = WindowGroups(st.low_fingers);
   const double canny_low = options_.canny_low_grey * kSobelPerGrey, canny_high = options_.canny_high_grey * kSobelPerGrey;
-  // In the detector's buffers (no allocation, no fresh pages, once the first
-  // frame has sized them): views of the box.
+  // In the detector's full-frame buffers (no allocation, no fresh pages, once
+  // the first frame has sized them); the groups are disjoint.
   Buffers& b = buffers_;
   for (cv::Mat* m : {&b.box_skin, &b.box_edges}) m->create(image.size(), CV_8U);
   for (cv::Mat* m : {&b.box_dx, &b.box_dy}) m->create(image.size(), CV_16S);
-  cv::Mat all_dx = b.box_dx(all), all_dy = b.box_dy(all), all_edges = b.box_edges(all), all_skin = b.box_skin(all);
-  // ... and the lines once: the box's lines, each window takes those it holds.
+  // ... and the lines once per group: each window takes those it holds.
   std::vector<EdgeLine> all_lines;
-  if (all.area() > 0) {
+  for (const cv::Rect& g : groups) {
+    cv::Mat g_dx = b.box_dx(g), g_dy = b.box_dy(g), g_edges = b.box_edges(g), g_skin = b.box_skin(g);
     // The frame's grey is already in b.grey (the downscale made it).
-    GradientsAndCanny(b.grey(all), canny_low, canny_high, all_dx, all_dy, all_edges);
-    if (skin) SkinMask(image(all), options_, all_skin);
-    for (const EdgeLine& l : CannyLines(all_edges, all_dx, all.tl(), lo, jo, geometry, options_.max_slope_deg)) {
+    GradientsAndCanny(b.grey(g), canny_low, canny_high, g_dx, g_dy, g_edges);
+    if (skin) SkinMask(image(g), options_, g_skin);
+    for (const EdgeLine& l : CannyLines(g_edges, g_dx, g.tl(), lo, jo, geometry, options_.max_slope_deg)) {
       st.high_lines.push_back(l);
       if (l.y1 - l.y0 >= lo.min_rows) all_lines.push_back(l);
     }
@@ -994,9 +1020,8 @@ void CameraDetector::HighRes(const cv::Mat& image) {
   const auto t_tips = Clock::now();
   for (const LowResFinger& finger : st.low_fingers) {
     const cv::Rect& roi = finger.roi;
-    const cv::Rect in_all = roi - all.tl();
-    cv::Mat dx = all_dx(in_all), dy = all_dy(in_all), edges = all_edges(in_all), window = image(roi);
-    cv::Mat window_skin = skin ? all_skin(in_all) : cv::Mat();
+    cv::Mat dx = b.box_dx(roi), dy = b.box_dy(roi), edges = b.box_edges(roi), window = image(roi);
+    cv::Mat window_skin = skin ? b.box_skin(roi) : cv::Mat();
     // A noisy sensor: Canny would mark the noise and break the finger's area
     // apart. Estimate the noise from the window (median |dI/dx| of a flat
     // image with noise sigma is 2.34 sigma in Sobel units) and take a 3x3

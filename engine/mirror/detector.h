@@ -199,7 +199,7 @@ class CameraDetector {
   // between frames: allocating them per frame cost more in page faults than
   // Canny itself (detector_bench).
   struct Buffers {
-    cv::Mat grey, box_dx, box_dy, box_edges, box_skin;  // grey: the whole frame's; box_*: views of the box
+    cv::Mat grey, box_dx, box_dy, box_edges, box_skin;  // grey: the whole frame's; box_*: written in each window group's box
   } buffers_;
   DetectorStages stages_;
 };
