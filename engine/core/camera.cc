@@ -13,7 +13,21 @@ std::vector<cv::Point2d> CameraModel::Project(const std::vector<cv::Point3d>& po
   return out;
 }
 
-cv::Point2d CameraModel::Project(const cv::Point3d& p) const { return Project(std::vector<cv::Point3d>{p})[0]; }
+cv::Point2d CameraModel::Project(const cv::Point3d& p) const {
+  // cv::projectPoints' model for one point, without its per-call Rodrigues
+  // and arrays (correspondence projects every hypothesis into every camera):
+  // fx, fy, cx, cy of K (its skew unused, as there), radial k1 k2 k3,
+  // tangential p1 p2; a point at z = 0 is not divided.
+  const cv::Vec3d q = ToCamera(p);
+  const double iz = q[2] != 0 ? 1.0 / q[2] : 1.0;
+  const double x = q[0] * iz, y = q[1] * iz;
+  const double k1 = distortion[0], k2 = distortion[1], p1 = distortion[2], p2 = distortion[3], k3 = distortion[4];
+  const double r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2, a1 = 2 * x * y, a2 = r2 + 2 * x * x,
+               a3 = r2 + 2 * y * y;
+  const double radial = 1 + k1 * r2 + k2 * r4 + k3 * r6;
+  const double xd = x * radial + p1 * a1 + p2 * a2, yd = y * radial + p1 * a3 + p2 * a1;
+  return {xd * camera_matrix(0, 0) + camera_matrix(0, 2), yd * camera_matrix(1, 1) + camera_matrix(1, 2)};
+}
 
 cv::Vec3d CameraModel::ToCamera(const cv::Point3d& p) const {
   return cam_from_display_R * cv::Vec3d(p.x, p.y, p.z) + cam_from_display_t;

@@ -41,8 +41,8 @@ struct Detection {
 
 // kWindows: the low-resolution fingers (paired, single-edge, unreflected,
 // lone-edge and rounded-end windows); kHighResEdges: grey, Sobel, Canny,
-// skin and lines over the box around all windows; kTips: each window's edges
-// refined, its area grown, its tip tested.
+// skin and lines over the box of each group of overlapping windows; kTips:
+// each window's edges refined, its area grown, its tip tested.
 enum class Stage { kLowRes, kInterest, kEdges, kLines, kPairs, kWindows, kHighResEdges, kTips, kCount };
 inline constexpr const char* kStageNames[] = {"downscale", "interest", "edges",          "lines",
                                               "pairs",     "windows",  "high-res edges", "tips"};

@@ -81,5 +81,34 @@ TEST(CameraModel, UndistortIsOpenCvsUndistortPointsExactly) {
   EXPECT_EQ(compared, 10000);
 }
 
+// The one-point projection correspondence uses is cv::projectPoints' model
+// (to rounding: OpenCV goes through a Rodrigues vector), in front of the
+// camera, beside it and for zero distortion.
+TEST(CameraModel, OnePointProjectionIsOpenCvsProjectPoints) {
+  cv::RNG rng(5);
+  for (int cam = 0; cam < 20; ++cam) {
+    CameraModel c = TestCamera();
+    c.camera_matrix = cv::Matx33d(rng.uniform(300.0, 900.0), 0, rng.uniform(280.0, 360.0), 0, rng.uniform(300.0, 900.0),
+                                  rng.uniform(200.0, 280.0), 0, 0, 1);
+    if (cam % 5 == 0)
+      c.distortion = cv::Vec<double, 5>(0, 0, 0, 0, 0);
+    else
+      c.distortion = cv::Vec<double, 5>(rng.uniform(-0.4, 0.2), rng.uniform(-0.2, 0.2), rng.uniform(-2e-3, 2e-3),
+                                        rng.uniform(-2e-3, 2e-3), rng.uniform(-0.05, 0.05));
+    std::vector<cv::Point3d> pts;
+    for (int i = 0; i < 200; ++i) pts.emplace_back(rng.uniform(-100.0, 600.0), rng.uniform(-100.0, 400.0), rng.uniform(-10.0, 80.0));
+    std::vector<cv::Point2d> theirs;
+    cv::Vec3d rvec;
+    cv::Rodrigues(cv::Mat(c.cam_from_display_R), rvec);
+    cv::projectPoints(pts, rvec, c.cam_from_display_t, c.camera_matrix, c.distortion, theirs);
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const cv::Point2d ours = c.Project(pts[i]);
+      const double scale = 1e-9 * std::max(1.0, cv::norm(theirs[i]));
+      ASSERT_NEAR(ours.x, theirs[i].x, scale) << "camera " << cam << " point " << pts[i];
+      ASSERT_NEAR(ours.y, theirs[i].y, scale) << "camera " << cam << " point " << pts[i];
+    }
+  }
+}
+
 }  // namespace
 }  // namespace mt
