@@ -17,6 +17,20 @@ CameraModel TestCamera() {
   return c;
 }
 
+// The test camera with random intrinsics; every fifth without distortion,
+// the others with strong distortion.
+CameraModel RandomCamera(cv::RNG& rng, int index) {
+  CameraModel c = TestCamera();
+  c.camera_matrix = cv::Matx33d(rng.uniform(300.0, 900.0), 0, rng.uniform(280.0, 360.0), 0, rng.uniform(300.0, 900.0),
+                                rng.uniform(200.0, 280.0), 0, 0, 1);
+  if (index % 5 == 0)
+    c.distortion = cv::Vec<double, 5>(0, 0, 0, 0, 0);
+  else
+    c.distortion = cv::Vec<double, 5>(rng.uniform(-0.4, 0.2), rng.uniform(-0.2, 0.2), rng.uniform(-2e-3, 2e-3),
+                                      rng.uniform(-2e-3, 2e-3), rng.uniform(-0.05, 0.05));
+  return c;
+}
+
 TEST(LookAtRotation, IsARotationLookingAtTheTarget) {
   const cv::Vec3d eye(-60, -50, 30), target(260, 160, 0);
   const cv::Matx33d R = LookAtRotation(eye, target, {0, 0, 1});
@@ -60,14 +74,7 @@ TEST(CameraModel, UndistortIsOpenCvsUndistortPointsExactly) {
   cv::RNG rng(3);
   long compared = 0;
   for (int cam = 0; cam < 20; ++cam) {
-    CameraModel c = TestCamera();
-    c.camera_matrix = cv::Matx33d(rng.uniform(300.0, 900.0), 0, rng.uniform(280.0, 360.0), 0, rng.uniform(300.0, 900.0),
-                                  rng.uniform(200.0, 280.0), 0, 0, 1);
-    if (cam % 5 == 0)
-      c.distortion = cv::Vec<double, 5>(0, 0, 0, 0, 0);
-    else
-      c.distortion = cv::Vec<double, 5>(rng.uniform(-0.4, 0.2), rng.uniform(-0.2, 0.2), rng.uniform(-2e-3, 2e-3),
-                                        rng.uniform(-2e-3, 2e-3), rng.uniform(-0.05, 0.05));
+    const CameraModel c = RandomCamera(rng, cam);
     std::vector<cv::Point2d> px, theirs;
     for (int i = 0; i < 500; ++i) px.emplace_back(rng.uniform(-50.0, 690.0), rng.uniform(-50.0, 530.0));
     cv::undistortPoints(px, theirs, c.camera_matrix, c.distortion);
@@ -87,14 +94,7 @@ TEST(CameraModel, UndistortIsOpenCvsUndistortPointsExactly) {
 TEST(CameraModel, OnePointProjectionIsOpenCvsProjectPoints) {
   cv::RNG rng(5);
   for (int cam = 0; cam < 20; ++cam) {
-    CameraModel c = TestCamera();
-    c.camera_matrix = cv::Matx33d(rng.uniform(300.0, 900.0), 0, rng.uniform(280.0, 360.0), 0, rng.uniform(300.0, 900.0),
-                                  rng.uniform(200.0, 280.0), 0, 0, 1);
-    if (cam % 5 == 0)
-      c.distortion = cv::Vec<double, 5>(0, 0, 0, 0, 0);
-    else
-      c.distortion = cv::Vec<double, 5>(rng.uniform(-0.4, 0.2), rng.uniform(-0.2, 0.2), rng.uniform(-2e-3, 2e-3),
-                                        rng.uniform(-2e-3, 2e-3), rng.uniform(-0.05, 0.05));
+    const CameraModel c = RandomCamera(rng, cam);
     std::vector<cv::Point3d> pts;
     for (int i = 0; i < 200; ++i) pts.emplace_back(rng.uniform(-100.0, 600.0), rng.uniform(-100.0, 400.0), rng.uniform(-10.0, 80.0));
     std::vector<cv::Point2d> theirs;
