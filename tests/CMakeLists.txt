@@ -11,6 +11,7 @@ mt_add_test(sim_test
   SOURCES engine/sim/rig_test.cc engine/sim/ray_scene_test.cc engine/sim/renderer_test.cc
           engine/sim/session_writer_test.cc engine/sim/box_clicks_test.cc engine/sim/depth_hand_test.cc
           engine/sim/scene_test.cc engine/sim/sim_source_test.cc engine/stereo/triangulate_test.cc
+          engine/stereo/correspondence_test.cc
   DEPS mt_sim mt_stereo)
 mt_add_test(cli_test SOURCES app/cli_test.cc DEPS mt_io mt_sim)
 target_compile_definitions(cli_test PRIVATE MT_EXE="$<TARGET_FILE:mirrortrack>")

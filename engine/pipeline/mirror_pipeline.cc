@@ -1,5 +1,6 @@
 #include "engine/pipeline/mirror_pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 #include <future>
 
@@ -51,7 +52,7 @@ const MirrorFrameResult& MirrorPipeline::Process(const FrameSet& set) {
     for (size_t c = 0; c < n; ++c) run(c);
   }
   const auto t1 = Clock::now();
-  Finish(r, t0, t1);
+  Finish(r, t0, t1, &set);
   return r;
 }
 
@@ -65,12 +66,12 @@ const MirrorFrameResult& MirrorPipeline::ProcessDetections(int frame, double tim
   detections.resize(cameras_.size());
   r.detections = std::move(detections);
   r.camera_errors.assign(cameras_.size(), "");
-  Finish(r, t0, Clock::now());
+  Finish(r, t0, Clock::now(), nullptr);
   return r;
 }
 
 void MirrorPipeline::Finish(MirrorFrameResult& r, std::chrono::steady_clock::time_point t0,
-                            std::chrono::steady_clock::time_point t1) {
+                            std::chrono::steady_clock::time_point t1, const FrameSet* set) {
   const size_t n = cameras_.size();
   std::vector<const CameraModel*> cams;
   std::vector<std::vector<stereo::ViewDetection>> views(n);
@@ -78,7 +79,25 @@ void MirrorPipeline::Finish(MirrorFrameResult& r, std::chrono::steady_clock::tim
     cams.push_back(&models_[c]);
     for (const auto& d : r.detections[c]) views[c].push_back({d.tip_px, d.yaw_deg, d.score});
   }
-  r.fingertips = stereo::Correspond(cams, views, display_, tracker_.Predict(r.time_s), options_.correspondence);
+  // Where a camera's detector found nothing, its pixels still say whether a
+  // finger is there: skin (the detector's own test) in the 3x3 around a
+  // point. No colour image: no word (taken as a finger).
+  stereo::FingerEvidence evidence;
+  if (set)
+    evidence = [&](int c, const cv::Point2d& px) {
+      if (c >= static_cast<int>(set->frames.size()) || !set->frames[c].ok()) return true;
+      const cv::Mat& im = set->frames[c].image;
+      if (im.type() != CV_8UC3) return true;
+      const int x = cvRound(px.x), y = cvRound(px.y);
+      for (int v = std::max(0, y - 1); v <= std::min(im.rows - 1, y + 1); ++v)
+        for (int u = std::max(0, x - 1); u <= std::min(im.cols - 1, x + 1); ++u) {
+          const cv::Vec3b& b = im.at<cv::Vec3b>(v, u);
+          if (mirror::IsSkinColour<float>(b[0], b[1], b[2], options_.detector)) return true;
+        }
+      return false;
+    };
+  r.fingertips =
+      stereo::Correspond(cams, views, display_, tracker_.Predict(r.time_s), options_.correspondence, evidence);
   const auto t2 = Clock::now();
   r.tracks = tracker_.Update(r.time_s, r.fingertips);
   const auto t3 = Clock::now();

@@ -47,7 +47,9 @@ class MirrorPipeline {
   const std::vector<std::string>& cameras() const { return cameras_; }
 
  private:
-  void Finish(MirrorFrameResult& r, std::chrono::steady_clock::time_point t0, std::chrono::steady_clock::time_point t1);
+  // set: the frames the detections came from (their pixels are evidence too); nullptr: none.
+  void Finish(MirrorFrameResult& r, std::chrono::steady_clock::time_point t0, std::chrono::steady_clock::time_point t1,
+              const FrameSet* set);
   std::vector<std::string> cameras_;
   std::vector<CameraModel> models_;
   DisplayGeometry display_;

@@ -22,6 +22,7 @@ const CorrespondenceOptionInfo kTable[] = {
     {"max_reprojection_px", "px", "A 3D tip whose projections lie further from its detections is not one", &O::max_reprojection_px, 0.1, 50},
     {"history_gate_mm", "mm", "A track's predicted position within this pulls a hypothesis (trajectory history)", &O::history_gate_mm, 0, 500},
     {"occlusion_px", "px", "A camera that sees no tip where a hypothesis projects, but one this near it, may just not see it (hidden)", &O::occlusion_px, 0, 640},
+    {"no_finger_penalty", "cost", "A camera that should see a hypothesis and shows no finger colour along its last 8 mm counts this much against it (1.5: never taken; 0: off)", &O::no_finger_penalty, 0, 5},
 };
 }  // namespace
 
@@ -112,7 +113,8 @@ std::optional<cv::Vec3d> DirectionOf(const std::vector<const CameraModel*>& cams
 
 std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cams,
                                     const std::vector<std::vector<ViewDetection>>& det, const DisplayGeometry& display,
-                                    const std::vector<cv::Point3d>& predicted, const CorrespondenceOptions& o) {
+                                    const std::vector<cv::Point3d>& predicted, const CorrespondenceOptions& o,
+                                    const FingerEvidence& evidence) {
   const int nc = static_cast<int>(cams.size());
   std::vector<std::vector<Ray>> rays(nc);
   for (int c = 0; c < nc; ++c)
@@ -176,10 +178,15 @@ std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cams,
           h.detection = idx;
           h.views = nviews;
           h.rms_px = t->rms_px;
+          h.direction = DirectionOf(cams, det, h);
           // A camera that should see the point (in front, inside its image) but
           // has nothing near it speaks against it. Near another of its tips the
-          // point may be hidden behind that finger: no penalty there.
-          int silent = 0;
+          // point may be hidden behind that finger: no penalty there. One that
+          // shows no finger colour at all where the finger's last 8 mm would
+          // be (up the finger's direction, or straight up without one) sees
+          // the scene behind: the point is not a finger.
+          int silent = 0, no_finger = 0;
+          const cv::Vec3d up = h.direction ? -*h.direction : cv::Vec3d(0, 0, 1);
           for (int c = 0; c < nc; ++c) {
             if (idx[c] >= 0 || cams[c]->ToCamera(p)[2] <= 0) continue;
             const cv::Point2d q = cams[c]->Project(p);
@@ -187,15 +194,27 @@ std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cams,
             bool near_other = false;
             for (const auto& d : det[c]) near_other |= cv::norm(d.px - q) < o.occlusion_px;
             if (!near_other) ++silent;
+            if (evidence && o.no_finger_penalty > 0) {
+              bool looked = false, finger = false;
+              for (double mm : {2.0, 5.0, 8.0}) {
+                const cv::Point3d a = p + cv::Point3d(up * mm);
+                if (cams[c]->ToCamera(a)[2] <= 0) continue;
+                const cv::Point2d qa = cams[c]->Project(a);
+                if (!cams[c]->InImage(qa, 2)) continue;
+                looked = true;
+                if ((finger = evidence(c, qa))) break;
+              }
+              if (looked && !finger) ++no_finger;
+            }
           }
           double history = 1.0;
           for (const auto& pr : predicted) history = std::min(history, cv::norm(cv::Vec3d(p - pr)) / std::max(1e-9, o.history_gate_mm));
           // Lower is better: reprojection, fewer views, far from every track.
           // A finger points down into the glass or along it, never up out of it:
           // two views of different fingers give directions that often do.
-          h.direction = DirectionOf(cams, det, h);
           const double implausible = h.direction && (*h.direction)[2] > std::sin(15 * CV_PI / 180) ? 1 : 0;
-          h.cost = t->rms_px / o.max_reprojection_px - 0.6 * (h.views - 2) + 0.5 * history + 0.7 * silent + 0.7 * implausible;
+          h.cost = t->rms_px / o.max_reprojection_px - 0.6 * (h.views - 2) + 0.5 * history + 0.7 * silent +
+                   0.7 * implausible + o.no_finger_penalty * no_finger;
           hyps.push_back(std::move(h));
         }
   // One assignment: the set of hypotheses sharing no detection that

@@ -13,6 +13,7 @@
 // The non-conflicting set of hypotheses (each detection used once) with the
 // lowest total cost is found exactly (branch and bound).
 
+#include <functional>
 #include <optional>
 #include <span>
 #include <vector>
@@ -40,6 +41,7 @@ struct CorrespondenceOptions {
   double max_reprojection_px = 4;
   double history_gate_mm = 30;    // a predicted track position within this pulls a hypothesis
   double occlusion_px = 40;       // a camera silent about a point this near one of its tips may just not see it
+  double no_finger_penalty = 1.5; // cost of a camera that should see the point and shows no finger colour there (0: off)
   // Throws std::invalid_argument naming the first field out of its range.
   void Check() const;
 };
@@ -60,10 +62,18 @@ struct Fingertip3d {
   std::optional<cv::Vec3d> direction;
 };
 
+// The pixels' word where a camera's detector said nothing: whether camera
+// `camera` shows a finger's colour at (around) a pixel. A camera that should
+// see a hypothesis but shows no finger where its last 8 mm would be (no
+// skin at all: background) speaks against it more than one whose detector
+// just missed a finger it does show.
+using FingerEvidence = std::function<bool(int camera, const cv::Point2d& px)>;
+
 // cameras[c] sees detections[c]. predicted: where current tracks expect a tip.
+// evidence: empty when there are no images (detections from elsewhere).
 std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cameras,
                                     const std::vector<std::vector<ViewDetection>>& detections,
                                     const DisplayGeometry& display, const std::vector<cv::Point3d>& predicted,
-                                    const CorrespondenceOptions& options);
+                                    const CorrespondenceOptions& options, const FingerEvidence& evidence = {});
 
 }  // namespace mt::stereo

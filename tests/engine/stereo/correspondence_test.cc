@@ -1,0 +1,92 @@
+// Correspondence on a constructed three-camera rig: a tip seen by two
+// cameras, the third camera's detector silent about it; what the third
+// camera's pixels say decides.
+#include "engine/stereo/correspondence.h"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace mt::stereo {
+namespace {
+
+CameraModel LowCamera(const cv::Vec3d& eye) {
+  CameraModel c;
+  c.image_size = {640, 480};
+  c.camera_matrix = cv::Matx33d(520, 0, 319.5, 0, 520, 239.5, 0, 0, 1);
+  c.cam_from_display_R = LookAtRotation(eye, {260, 160, 0}, {0, 0, 1});
+  c.cam_from_display_t = -(c.cam_from_display_R * eye);
+  return c;
+}
+
+struct Rig {
+  std::vector<CameraModel> models = {LowCamera({-80, -60, 30}), LowCamera({600, -60, 30}), LowCamera({260, 520, 30})};
+  std::vector<const CameraModel*> cams = {&models[0], &models[1], &models[2]};
+  DisplayGeometry display;  // 520 x 325 mm
+};
+
+// A finger pointing down into the glass at 30 deg, its tip 10 mm over the
+// display: what the first two cameras detect (the third: nothing).
+std::vector<std::vector<ViewDetection>> TwoViews(const Rig& rig, const cv::Point3d& tip) {
+  const cv::Vec3d dir = cv::normalize(cv::Vec3d(0.3, 0.8, -0.55));
+  std::vector<std::vector<ViewDetection>> det(3);
+  for (int c = 0; c < 2; ++c) {
+    const cv::Point2d at = rig.models[c].Project(tip);
+    const cv::Point2d back = rig.models[c].Project(tip - cv::Point3d(dir * 20.0));
+    det[c].push_back({at, std::atan2(at.y - back.y, at.x - back.x) * 180 / CV_PI, 1});
+  }
+  return det;
+}
+
+TEST(Correspond, AThirdCameraShowingNoFingerWhereTheTipWouldBeRulesItOut) {
+  Rig rig;
+  const cv::Point3d tip(200, 150, 10);
+  ASSERT_TRUE(rig.models[2].InImage(rig.models[2].Project(tip), 20));
+  const auto det = TwoViews(rig, tip);
+  const CorrespondenceOptions o;
+  std::vector<int> asked;
+  auto shows = [&](bool finger) {
+    return FingerEvidence([&asked, finger, &rig](int c, const cv::Point2d& px) {
+      asked.push_back(c);
+      EXPECT_TRUE(rig.models[c].InImage(px)) << px;
+      return finger;
+    });
+  };
+  // No pixels to ask (detections from elsewhere): the two views make the tip.
+  const auto without = Correspond(rig.cams, det, rig.display, {}, o);
+  ASSERT_EQ(without.size(), 1u);
+  EXPECT_LT(cv::norm(without[0].point_in_display - tip), 0.01);
+  EXPECT_EQ(without[0].views, 2);
+  // The third camera shows a finger there (its detector missed it): still a tip.
+  const auto missed = Correspond(rig.cams, det, rig.display, {}, o, shows(true));
+  ASSERT_EQ(missed.size(), 1u);
+  EXPECT_LT(cv::norm(missed[0].point_in_display - tip), 0.01);
+  // It shows the scene behind: no finger is there, whatever two rays say.
+  asked.clear();
+  EXPECT_TRUE(Correspond(rig.cams, det, rig.display, {}, o, shows(false)).empty());
+  ASSERT_FALSE(asked.empty());
+  for (int c : asked) EXPECT_EQ(c, 2) << "only the camera without a detection is asked";
+  // ... unless the rule is off.
+  CorrespondenceOptions off;
+  off.no_finger_penalty = 0;
+  EXPECT_EQ(Correspond(rig.cams, det, rig.display, {}, off, shows(false)).size(), 1u);
+}
+
+TEST(Correspond, ACameraThatCannotSeeThePointIsNotAsked) {
+  Rig rig;
+  // The third camera turned away from the display.
+  rig.models[2].cam_from_display_R = LookAtRotation({260, 520, 30}, {260, 900, 30}, {0, 0, 1});
+  rig.models[2].cam_from_display_t = -(rig.models[2].cam_from_display_R * cv::Vec3d(260, 520, 30));
+  const cv::Point3d tip(200, 150, 10);
+  const auto det = TwoViews(rig, tip);
+  int asked = 0;
+  const auto r = Correspond(rig.cams, det, rig.display, {}, CorrespondenceOptions{},
+                            [&asked](int, const cv::Point2d&) { return ++asked, false; });
+  EXPECT_EQ(asked, 0);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_LT(cv::norm(r[0].point_in_display - tip), 0.01);
+}
+
+}  // namespace
+}  // namespace mt::stereo
