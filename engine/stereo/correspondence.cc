@@ -22,6 +22,7 @@ const CorrespondenceOptionInfo kTable[] = {
     {"max_reprojection_px", "px", "A 3D tip whose projections lie further from its detections is not one", &O::max_reprojection_px, 0.1, 50},
     {"history_gate_mm", "mm", "A track's predicted position within this pulls a hypothesis (trajectory history)", &O::history_gate_mm, 0, 500},
     {"occlusion_px", "px", "A camera that sees no tip where a hypothesis projects, but one this near it, may just not see it (hidden)", &O::occlusion_px, 0, 640},
+    {"silent_penalty", "cost", "A camera that should see a hypothesis but has no tip near it counts this much against it (a new two-view tip needs a cost under 1.5)", &O::silent_penalty, 0, 5},
     {"no_finger_penalty", "cost", "A camera that should see a hypothesis and shows no finger colour along its last 8 mm counts this much against it (1.5: never taken; 0: off)", &O::no_finger_penalty, 0, 5},
 };
 }  // namespace
@@ -213,7 +214,7 @@ std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cams,
           // A finger points down into the glass or along it, never up out of it:
           // two views of different fingers give directions that often do.
           const double implausible = h.direction && (*h.direction)[2] > std::sin(15 * CV_PI / 180) ? 1 : 0;
-          h.cost = t->rms_px / o.max_reprojection_px - 0.6 * (h.views - 2) + 0.5 * history + 0.7 * silent +
+          h.cost = t->rms_px / o.max_reprojection_px - 0.6 * (h.views - 2) + 0.5 * history + o.silent_penalty * silent +
                    0.7 * implausible + o.no_finger_penalty * no_finger;
           hyps.push_back(std::move(h));
         }

@@ -73,6 +73,23 @@ TEST(Correspond, AThirdCameraShowingNoFingerWhereTheTipWouldBeRulesItOut) {
   EXPECT_EQ(Correspond(rig.cams, det, rig.display, {}, off, shows(false)).size(), 1u);
 }
 
+// A silent camera that does show a finger still counts against a two-view
+// tip: a new one (no track near) must triangulate well enough to outweigh
+// it; one where a track expects a tip is taken.
+TEST(Correspond, ASilentCameraWeighsAgainstANewTwoViewTipNotATrackedOne) {
+  Rig rig;
+  const cv::Point3d tip(200, 150, 10);
+  const auto det = TwoViews(rig, tip);
+  const FingerEvidence shows_finger = [](int, const cv::Point2d&) { return true; };
+  CorrespondenceOptions o;
+  EXPECT_EQ(Correspond(rig.cams, det, rig.display, {}, o, shows_finger).size(), 1u);
+  o.silent_penalty = 1.0;  // exact rays, no track: cost 0.5 + 1.0, benefit 0
+  EXPECT_TRUE(Correspond(rig.cams, det, rig.display, {}, o, shows_finger).empty());
+  const auto tracked = Correspond(rig.cams, det, rig.display, {tip + cv::Point3d(2, 0, 0)}, o, shows_finger);
+  ASSERT_EQ(tracked.size(), 1u);
+  EXPECT_LT(cv::norm(tracked[0].point_in_display - tip), 0.01);
+}
+
 TEST(Correspond, ACameraThatCannotSeeThePointIsNotAsked) {
   Rig rig;
   // The third camera turned away from the display.
