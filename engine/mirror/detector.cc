@@ -199,6 +199,16 @@ Flood FloodFill4(const cv::Mat& window, cv::Mat& mask, cv::Point seed, double st
   return out;
 }
 
+bool SkinNear(const cv::Mat& bgr, cv::Point p, const DetectorOptions& o) {
+  CV_Assert(bgr.type() == CV_8UC3);
+  for (int v = std::max(0, p.y - 1); v <= std::min(bgr.rows - 1, p.y + 1); ++v)
+    for (int u = std::max(0, p.x - 1); u <= std::min(bgr.cols - 1, p.x + 1); ++u) {
+      const cv::Vec3b& c = bgr.at<cv::Vec3b>(v, u);
+      if (IsSkinColour<float>(c[0], c[1], c[2], o)) return true;
+    }
+  return false;
+}
+
 namespace {
 
 // Mean colour as cv::mean gives it (the sum times the reciprocal of the count).
@@ -982,14 +992,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
       const double width = f.right.X(y_end) - f.left.X(y_end);
       if (width < 3) return false;  // "too narrow", as before
       const cv::Point seed = AreaSeed(f.left, f.right, y_end, width);
-      if (!f.roi.contains(seed)) return true;
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const cv::Point q(std::clamp(seed.x + dx, 0, image.cols - 1), std::clamp(seed.y + dy, 0, image.rows - 1));
-          const cv::Vec3b& c = image.at<cv::Vec3b>(q);
-          if (IsSkinColour<float>(c[0], c[1], c[2], options_)) return false;
-        }
-      return true;
+      return !f.roi.contains(seed) || !SkinNear(image, seed, options_);
     };
     std::erase_if(st.low_fingers, [&](const LowResFinger& f) { return f.single_edge && seed_off_skin(f); });
   }

@@ -77,8 +77,13 @@ inline bool IsSkinColour(const cv::Scalar& bgr, const DetectorOptions& o) { retu
 
 // 255 where a pixel of an 8-bit BGR image is skin-coloured (IsSkinColour<float>,
 // the same arithmetic), 0 elsewhere. The detector computes it once over the
-// box around all of a frame's windows; each window's tip finder takes a view.
+// box of each group of a frame's windows; each window's tip finder takes a view.
 void SkinMask(const cv::Mat& bgr, const DetectorOptions& o, cv::Mat& out);
+
+// Whether a pixel of the 3x3 around p (clamped to the image) of an 8-bit BGR
+// image is skin-coloured (IsSkinColour<float>): one pixel's noise does not
+// decide.
+bool SkinNear(const cv::Mat& bgr, cv::Point p, const DetectorOptions& o);
 
 // What became of one high-resolution window (why it gave no tip).
 enum class WindowOutcome { kTooNarrow, kNoArea, kFlatEnd, kBackground, kNotSkin, kLowScore, kTip, kCount };

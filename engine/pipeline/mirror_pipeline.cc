@@ -1,6 +1,5 @@
 #include "engine/pipeline/mirror_pipeline.h"
 
-#include <algorithm>
 #include <chrono>
 #include <future>
 
@@ -87,14 +86,7 @@ void MirrorPipeline::Finish(MirrorFrameResult& r, std::chrono::steady_clock::tim
     evidence = [&](int c, const cv::Point2d& px) {
       if (c >= static_cast<int>(set->frames.size()) || !set->frames[c].ok()) return true;
       const cv::Mat& im = set->frames[c].image;
-      if (im.type() != CV_8UC3) return true;
-      const int x = cvRound(px.x), y = cvRound(px.y);
-      for (int v = std::max(0, y - 1); v <= std::min(im.rows - 1, y + 1); ++v)
-        for (int u = std::max(0, x - 1); u <= std::min(im.cols - 1, x + 1); ++u) {
-          const cv::Vec3b& b = im.at<cv::Vec3b>(v, u);
-          if (mirror::IsSkinColour<float>(b[0], b[1], b[2], options_.detector)) return true;
-        }
-      return false;
+      return im.type() != CV_8UC3 || mirror::SkinNear(im, {cvRound(px.x), cvRound(px.y)}, options_.detector);
     };
   r.fingertips =
       stereo::Correspond(cams, views, display_, tracker_.Predict(r.time_s), options_.correspondence, evidence);
