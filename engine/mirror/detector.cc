@@ -464,6 +464,26 @@ void SkinMask(const cv::Mat& bgr, const DetectorOptions& o, cv::Mat& out) {
   }
 }
 
+int SkinRunPx(const cv::Mat& bgr, cv::Point p, const cv::Mat& edges, cv::Point edges_origin, int limit_px,
+              const DetectorOptions& o) {
+  CV_Assert(bgr.type() == CV_8UC3 && (edges.empty() || edges.type() == CV_8U));
+  if (p.y < 0 || p.y >= bgr.rows) return 0;
+  const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(p.y);
+  const int ey = p.y - edges_origin.y;
+  const uint8_t* erow = !edges.empty() && ey >= 0 && ey < edges.rows ? edges.ptr<uint8_t>(ey) : nullptr;
+  auto free = [&](int x) {
+    if (x < 0 || x >= bgr.cols) return false;
+    const int ex = x - edges_origin.x;
+    if (erow && ex >= 0 && ex < edges.cols && erow[ex]) return false;
+    return IsSkinColour<float>(row[x][0], row[x][1], row[x][2], o);
+  };
+  if (!free(p.x)) return 0;
+  int a = p.x, b = p.x;
+  while (p.x - a < limit_px && free(a - 1)) --a;
+  while (b - p.x < limit_px && free(b + 1)) ++b;
+  return b - a + 1;
+}
+
 namespace {
 
 // Median of |v| over a CV_16S image, from a histogram of every fourth pixel
@@ -1113,6 +1133,14 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     outcome = WindowOutcome::kNotSkin;
     if (window.channels() == 3 && options_.skin_area <= 0.5 && !IsSkinColour(cv::mean(window, fill->mask), options_))
       continue;
+    // A fist, a palm or a knuckle ends round too, but its skin runs on to
+    // either side well beyond the corridor of edges a finger's width apart.
+    outcome = WindowOutcome::kWideEnd;
+    if (window.channels() == 3 && options_.max_end_width_fraction > 0) {
+      const cv::Point above(cvRound(fill->bottom.x), cvRound(fill->bottom.y - 0.25 * width_px));
+      const int limit = cvCeil(options_.max_end_width_fraction * width_px);
+      if (SkinRunPx(image, above, edges, roi.tl(), limit, options_) > options_.max_end_width_fraction * width_px) continue;
+    }
     outcome = WindowOutcome::kLowScore;
     cv::Point2d tip = fill->bottom;
     // The tip point closest to the glass lies r (1 - cos(depression)) above

@@ -85,9 +85,17 @@ void SkinMask(const cv::Mat& bgr, const DetectorOptions& o, cv::Mat& out);
 // decide.
 bool SkinNear(const cv::Mat& bgr, cv::Point p, const DetectorOptions& o);
 
+// The horizontal run of pixels through p (8-bit BGR) that are skin-coloured
+// (IsSkinColour<float>) and not on an edge of `edges` (CV_8U, placed at
+// `edges_origin`; outside it only the colour counts), at most limit_px to
+// each side of p: its length in pixels, 0 when p itself is not such a pixel.
+int SkinRunPx(const cv::Mat& bgr, cv::Point p, const cv::Mat& edges, cv::Point edges_origin, int limit_px,
+              const DetectorOptions& o);
+
 // What became of one high-resolution window (why it gave no tip).
-enum class WindowOutcome { kTooNarrow, kNoArea, kFlatEnd, kBackground, kNotSkin, kLowScore, kTip, kCount };
-inline constexpr const char* kWindowOutcomeNames[] = {"too narrow", "no area", "flat end", "background", "not skin", "low score", "tip"};
+enum class WindowOutcome { kTooNarrow, kNoArea, kFlatEnd, kBackground, kNotSkin, kWideEnd, kLowScore, kTip, kCount };
+inline constexpr const char* kWindowOutcomeNames[] = {"too narrow", "no area", "flat end", "background",
+                                                      "not skin",   "wide end", "low score", "tip"};
 
 struct DetectorStages {
   int factor = 4;

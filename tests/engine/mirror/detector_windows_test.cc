@@ -65,6 +65,47 @@ TEST(CameraDetectorWindows, AnEdgeOfAnUnreflectedPairIsAlsoTriedAsALoneEdge) {
   EXPECT_EQ(DetectionsNear(old.Process(s.image), s.tip, 6), 0);
 }
 
+// The same finger with skin running on from its left side just above its
+// rounded end (a band of skin colour over the dark background, without an
+// edge between it and the finger; left of the corridor the finger's edge
+// bounds, so the finger's area is the same): the round end of a fist or a
+// palm, not of a finger, which is a finger's width across there.
+TEST(CameraDetectorWindows, ARoundEndWhoseSkinRunsOnBeyondItIsNoFingertip) {
+  sim::Rig rig = sim::MakeRig(sim::RigOptions{});
+  MirrorGeometry g(rig.cameras[0], rig.display);
+  Scene s = ThinFingerBesideCupboard(g);
+  const double ppm = g.PxPerMm({260, 120, 0});
+  const int r = cvRound(5 * ppm), y_tip = cvRound(s.tip.y), x_left = cvRound(s.tip.x - 5 * ppm);
+  // Where the rounded end begins, a quarter of the window's width (the lone
+  // edge's guess of a typical finger, wider than this one) above the end.
+  const int y0 = y_tip - r, y1 = y_tip - r / 2;
+  DetectorOptions o;
+  o.lone_edge_width_tolerance = 0;  // as above: the finger is found by its lone edge
+  {
+    CameraDetector det(o, g);
+    ASSERT_EQ(DetectionsNear(det.Process(s.image), s.tip, 6), 1) << "the finger alone is found";
+  }
+  cv::rectangle(s.image, cv::Point(x_left - 6 * r, y0), cv::Point(x_left + r, y1),
+                cv::Scalar(90, 110, 170), cv::FILLED);
+  CameraDetector det(o, g);
+  const DetectorStages& st = det.Process(s.image);
+  EXPECT_EQ(DetectionsNear(st, s.tip, 6), 0);
+  bool wide = false;
+  for (size_t k = 0; k < st.rois.size(); ++k)
+    wide |= st.roi_outcome[k] == WindowOutcome::kWideEnd && st.rois[k].contains(s.tip);
+  EXPECT_TRUE(wide) << "its window says why";
+
+  // A band of skin narrower than the limit (twice the window's width) leaves it.
+  cv::Mat narrow = ThinFingerBesideCupboard(g).image;
+  cv::rectangle(narrow, cv::Point(x_left - r, y0), cv::Point(x_left + r, y1),
+                cv::Scalar(90, 110, 170), cv::FILLED);
+  CameraDetector det_narrow(o, g);
+  EXPECT_EQ(DetectionsNear(det_narrow.Process(narrow), s.tip, 6), 1);
+  o.max_end_width_fraction = 0;  // off
+  CameraDetector off(o, g);
+  EXPECT_EQ(DetectionsNear(off.Process(s.image), s.tip, 6), 1);
+}
+
 // A skin-coloured bar on a wall (a window seeded off skin is not opened),
 // its lower end where a tip hovering 35 mm over the
 // display's far corner would be seen (the ray misses the display's glass but

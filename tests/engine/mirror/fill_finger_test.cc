@@ -201,6 +201,24 @@ TEST(EdgeSupport, AFingersAreaRunsAlongTheEdgeItWasFoundBy) {
 // The tip finder's flood fill is cv::floodFill's (4-connected, floating
 // range, mask only): the same area, box, mask and mean colour on random grey
 // and colour images, smooth and rough, with random barriers.
+TEST(SkinRunPx, CountsSkinAcrossARowUpToAnEdgeNonSkinOrTheLimit) {
+  const DetectorOptions o;
+  cv::Mat image(10, 100, CV_8UC3, cv::Scalar(126, 126, 126));  // grey: not skin
+  cv::rectangle(image, cv::Point(20, 0), cv::Point(59, 9), cv::Scalar(90, 110, 170), cv::FILLED);  // skin, x 20..59
+  const cv::Mat none;
+  EXPECT_EQ(SkinRunPx(image, {30, 5}, none, {0, 0}, 100, o), 40);
+  EXPECT_EQ(SkinRunPx(image, {10, 5}, none, {0, 0}, 100, o), 0) << "starts off skin";
+  EXPECT_EQ(SkinRunPx(image, {30, 5}, none, {0, 0}, 5, o), 11) << "5 to each side";
+  EXPECT_EQ(SkinRunPx(image, {30, 20}, none, {0, 0}, 100, o), 0) << "outside the image";
+  // An edge map over part of the image, placed at (25, 0): an edge at x 40 ends the run.
+  cv::Mat edges(10, 30, CV_8U, cv::Scalar(0));
+  edges.at<uint8_t>(5, 15) = 255;
+  EXPECT_EQ(SkinRunPx(image, {30, 5}, edges, {25, 0}, 100, o), 20) << "x 20..39";
+  EXPECT_EQ(SkinRunPx(image, {30, 4}, edges, {25, 0}, 100, o), 40) << "another row";
+  // Skin running to the image border stops there.
+  EXPECT_EQ(SkinRunPx(image(cv::Rect(30, 0, 70, 10)), {5, 5}, none, {0, 0}, 100, o), 30);
+}
+
 TEST(FloodFill4, FillsWhatCvFloodFillFills) {
   cv::RNG rng(1);
   int compared = 0;
