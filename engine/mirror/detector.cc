@@ -1143,13 +1143,18 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     }
     outcome = WindowOutcome::kLowScore;
     cv::Point2d tip = fill->bottom;
-    // The tip point closest to the glass lies r (1 - cos(depression)) above
-    // the silhouette's lowest point (the finger's rounded end seen from above).
+    // The rounded end is a circle of radius r = width / 2 about c; the
+    // silhouette's lowest point is c + r down the image, the tip point
+    // closest to the glass c + r cos(depression) along the mirror direction m
+    // (straight down into the glass, as this camera sees it, which leans
+    // away from the image's vertical off the image's centre). So move along
+    // the circle to its extreme in m, then r (1 - cos(depression)) back up m.
     if (geometry) {
-      double md = geometry->MirrorDirectionDegFast(tip);
-      double dep = geometry->DepressionRadFast(tip);
-      double lift = 0.5 * width_px * (1 - std::cos(dep));
-      tip -= lift * cv::Point2d(std::sin(md * CV_PI / 180), std::cos(md * CV_PI / 180));
+      const double md = geometry->MirrorDirectionDegFast(tip) * CV_PI / 180;
+      const double dep = geometry->DepressionRadFast(tip);
+      const double r = 0.5 * width_px;
+      const cv::Point2d m(std::sin(md), std::cos(md));
+      tip += r * (m - cv::Point2d(0, 1)) - r * (1 - std::cos(dep)) * m;
     }
     if (finger.from_track && cv::norm(tip - finger.last_tip) > options_.track_move_fraction * width_px) continue;
     Detection d;
