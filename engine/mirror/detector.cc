@@ -368,8 +368,12 @@ int CountValue(const cv::Mat& mask, int row, int value) {
 
 std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
                                const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step,
-                               const cv::Mat& skin, double merge_chroma) {
+                               const cv::Mat& skin, double merge_chroma, WindowOutcome* why) {
   CV_Assert(skin.empty() || (skin.type() == CV_8U && skin.size() == window.size()));
+  auto fail = [why](WindowOutcome o) {
+    if (why) *why = o;
+    return std::nullopt;
+  };
   cv::Mat mask(roi.height + 2, roi.width + 2, CV_8U, cv::Scalar(1));
   for (int y = 0; y < roi.height; ++y) {
     const double gy = y + roi.y;
@@ -384,14 +388,15 @@ std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, cons
     }
   }
   const cv::Point seed = AreaSeed(left, right, y_end, width_px) - roi.tl();
-  if (seed.x < 0 || seed.y < 0 || seed.x >= roi.width || seed.y >= roi.height) return std::nullopt;
-  if (mask.at<uint8_t>(seed.y + 1, seed.x + 1)) return std::nullopt;
+  if (seed.x < 0 || seed.y < 0 || seed.x >= roi.width || seed.y >= roi.height) return fail(WindowOutcome::kNoSeed);
+  if (mask.at<uint8_t>(seed.y + 1, seed.x + 1)) return fail(WindowOutcome::kNoSeed);
   // Scratch for the flood fills' pixel lists, kept between calls (a window's
   // list is tens of kilobytes).
   thread_local std::vector<cv::Point> filled;
   const Flood area = FloodFill4(window, mask, seed, step, 255, filled);
   cv::Rect box = area.box;
-  if (area.area < 0.3 * width_px * width_px || box.y + box.height >= roi.height - 1) return std::nullopt;
+  if (area.area < 0.3 * width_px * width_px) return fail(WindowOutcome::kSmallArea);
+  if (box.y + box.height >= roi.height - 1) return fail(WindowOutcome::kNoEnd);
   cv::Scalar body_sum = area.sum;
   int body_area = area.area;
   if (merge_chroma > 0) MergeSameColourParts(window, mask, roi, step, merge_chroma, box, body_sum, body_area, filled);
@@ -403,7 +408,7 @@ std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, cons
   const uint8_t* last = mask.ptr<uint8_t>(bottom_row + 1) + 1;
   for (int x = 0; x < roi.width; ++x)
     if (last[x] == 255) sum_x += x, ++n;
-  if (n == 0) return std::nullopt;
+  if (n == 0) return fail(WindowOutcome::kSmallArea);
   Fill fill;
   // A rounded end narrows towards its lowest point; a flat one (a background
   // band the corridor cuts) does not.
@@ -1105,9 +1110,8 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     // The tip: the lowest point of the finger's own area (FillFinger), if
     // that area ends in a rounded end and is not the scene behind.
     std::optional<Fill> fill = FillFinger(window, edges, dy, roi, left, right, y_end, width_px, options_.fill_step_grey,
-                                          window_skin, options_.merge_chroma);
+                                          window_skin, options_.merge_chroma, &st.roi_outcome.back());
     WindowOutcome& outcome = st.roi_outcome.back();
-    outcome = WindowOutcome::kNoArea;
     if (!fill) continue;
     st.roi_fill.back() = fill->mask;
     st.roi_bottom.back() = fill->bottom;

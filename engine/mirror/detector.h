@@ -93,9 +93,13 @@ int SkinRunPx(const cv::Mat& bgr, cv::Point p, const cv::Mat& edges, cv::Point e
               const DetectorOptions& o);
 
 // What became of one high-resolution window (why it gave no tip).
-enum class WindowOutcome { kTooNarrow, kNoArea, kFlatEnd, kBackground, kNotSkin, kWideEnd, kLowScore, kTip, kCount };
-inline constexpr const char* kWindowOutcomeNames[] = {"too narrow", "no area", "flat end", "background",
-                                                      "not skin",   "wide end", "low score", "tip"};
+// No area: its seed lay on an edge, off skin or outside the window; it grew
+// too small; or it ran out of the window's lower border (no end seen).
+enum class WindowOutcome {
+  kTooNarrow, kNoSeed, kSmallArea, kNoEnd, kFlatEnd, kBackground, kNotSkin, kWideEnd, kLowScore, kTip, kCount
+};
+inline constexpr const char* kWindowOutcomeNames[] = {"too narrow", "no seed",    "small area", "no end",    "flat end",
+                                                      "background", "not skin",   "wide end",   "low score", "tip"};
 
 struct DetectorStages {
   int factor = 4;
@@ -161,9 +165,10 @@ struct Fill {
   double cap_fraction = 0;    // of the corridor's width, a tenth of the width above the lowest row (round end: small)
   cv::Mat mask;               // CV_8U, window size, 255 inside
 };
+// why (optional): set to kNoSeed, kSmallArea or kNoEnd when it returns nullopt.
 std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
                                const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step,
-                               const cv::Mat& skin = cv::Mat(), double merge_chroma = 0);
+                               const cv::Mat& skin = cv::Mat(), double merge_chroma = 0, WindowOutcome* why = nullptr);
 
 // Of the rows of an area (a mask placed at `origin`, full resolution) that
 // lie within an edge's rows, the fraction whose outermost pixel on `side`

@@ -85,8 +85,24 @@ TEST(FillFinger, NoEndInsideTheWindowIsNoTip) {
   Window w;
   cv::rectangle(w.image, cv::Point(38, 0), cv::Point(62, 119), cv::Scalar(60, 70, 160), cv::FILLED);
   w.Finish();
+  WindowOutcome why = WindowOutcome::kTip;
   EXPECT_FALSE(FillFinger(w.image, w.edges, w.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60,
-                          25, 6));
+                          25, 6, cv::Mat(), 0, &why));
+  EXPECT_EQ(why, WindowOutcome::kNoEnd);
+  // Seeded on an edge (a vertical Canny line through the seed): no area at all.
+  w.edges.col(50).setTo(255);
+  why = WindowOutcome::kTip;
+  EXPECT_FALSE(FillFinger(w.image, w.edges, w.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60,
+                          25, 6, cv::Mat(), 0, &why));
+  EXPECT_EQ(why, WindowOutcome::kNoSeed);
+  // A finger of 3 px between edges 25 px apart: its area is too small.
+  Window thin;
+  cv::rectangle(thin.image, cv::Point(49, 0), cv::Point(51, 55), cv::Scalar(60, 70, 160), cv::FILLED);
+  thin.Finish();
+  why = WindowOutcome::kTip;
+  EXPECT_FALSE(FillFinger(thin.image, thin.edges, thin.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60),
+                          Vertical(62.5, 0, 60), 60, 25, 6, cv::Mat(), 0, &why));
+  EXPECT_EQ(why, WindowOutcome::kSmallArea);
 }
 
 TEST(FillFinger, WindowOffsetIsFullResolution) {
