@@ -8,9 +8,10 @@
 // finger/reflection pairs, then each finger's two edges give the fingertip
 // and its pointing direction. The tip is the lowest point of the finger's
 // own area, grown from between its edges within the corridor they bound and
-// stopped by Canny edges; it counts when that area ends in a rounded end and
-// differs from the background (corrected to the tip point closest to the
-// glass). Fingers whose sides the pairing missed get windows from the rounded
+// stopped by Canny edges; it counts when that area ends in a rounded end,
+// differs from the background and is not a fist's or palm's wider skin
+// (corrected to the tip point closest to the glass, along the mirror
+// direction). Fingers whose sides the pairing missed get windows from the rounded
 // lower ends of the low-resolution Canny curves, where they are a
 // fingertip's width.
 //
