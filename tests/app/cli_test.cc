@@ -411,6 +411,23 @@ TEST(CliTrack, ABrokenCalibrationExitsTwoNamingIt) {
   EXPECT_EQ(Exec("track " + (dir / "s").string() + " --out " + (dir / "t.csv").string() + " --tuio nowhere:port").code, 2);
 }
 
+TEST(CliEval, TheWholeTrackerOnThreeHandsHoldsItsMeasuredLevel) {
+  // End to end with our 2D detector, as a floor that catches a regression
+  // (README: seed 6, 3 hands, 90 frames: recall 0.98, precision 0.81,
+  // 1.8 mm, no switch; precision was 0.78 before the detector dropped the
+  // round ends of fists and palms).
+  const auto dir = mt::testing::TempDir() / "s3";
+  ASSERT_EQ(Exec("simulate --out " + dir.string() + " --frames 90 --seed 6 --hands 3").code, 0);
+  const CmdResult r = Exec("eval " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(LastLine(r.out));
+  EXPECT_GE(j["recall"].get<double>(), 0.95);
+  EXPECT_GE(j["precision"].get<double>(), 0.80);
+  EXPECT_LE(j["rms_3d_mm"].get<double>(), 2.0);
+  EXPECT_GE(j["touch_accuracy"].get<double>(), 0.98);
+  EXPECT_LE(j["id_switches"].get<int>(), 1);
+}
+
 TEST(CliEval, The3dStagesOnGroundTruthViewsOfTwoHands) {
   // The 2D detector is not good enough yet (README); with the ground truth's
   // 2D tips the 3D stages alone are measured through the real command. Two
