@@ -411,21 +411,31 @@ TEST(CliTrack, ABrokenCalibrationExitsTwoNamingIt) {
   EXPECT_EQ(Exec("track " + (dir / "s").string() + " --out " + (dir / "t.csv").string() + " --tuio nowhere:port").code, 2);
 }
 
+// Simulates a session, runs `eval` on it and holds its summary to floors.
+struct EvalFloors {
+  double recall, precision, rms_3d_mm, touch_accuracy;
+  int id_switches;
+};
+void ExpectEvalOfSimulated(const std::string& name, const std::string& simulate_args, const std::string& eval_args,
+                           const EvalFloors& floors) {
+  const auto dir = mt::testing::TempDir() / name;
+  ASSERT_EQ(Exec("simulate --out " + dir.string() + " " + simulate_args).code, 0);
+  const CmdResult r = Exec("eval " + dir.string() + eval_args);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(LastLine(r.out));
+  EXPECT_GE(j["recall"].get<double>(), floors.recall);
+  EXPECT_GE(j["precision"].get<double>(), floors.precision);
+  EXPECT_LE(j["rms_3d_mm"].get<double>(), floors.rms_3d_mm);
+  EXPECT_GE(j["touch_accuracy"].get<double>(), floors.touch_accuracy);
+  EXPECT_LE(j["id_switches"].get<int>(), floors.id_switches);
+}
+
 TEST(CliEval, TheWholeTrackerOnThreeHandsHoldsItsMeasuredLevel) {
   // End to end with our 2D detector, as a floor that catches a regression
   // (README: seed 6, 3 hands, 90 frames: recall 0.98, precision 0.81,
   // 1.8 mm, no switch; precision was 0.78 before the detector dropped the
   // round ends of fists and palms).
-  const auto dir = mt::testing::TempDir() / "s3";
-  ASSERT_EQ(Exec("simulate --out " + dir.string() + " --frames 90 --seed 6 --hands 3").code, 0);
-  const CmdResult r = Exec("eval " + dir.string());
-  ASSERT_EQ(r.code, 0) << r.err;
-  const auto j = nlohmann::json::parse(LastLine(r.out));
-  EXPECT_GE(j["recall"].get<double>(), 0.95);
-  EXPECT_GE(j["precision"].get<double>(), 0.80);
-  EXPECT_LE(j["rms_3d_mm"].get<double>(), 2.0);
-  EXPECT_GE(j["touch_accuracy"].get<double>(), 0.98);
-  EXPECT_LE(j["id_switches"].get<int>(), 1);
+  ExpectEvalOfSimulated("s3", "--frames 90 --seed 6 --hands 3", "", {0.95, 0.80, 2.0, 0.98, 1});
 }
 
 TEST(CliEval, The3dStagesOnGroundTruthViewsOfTwoHands) {
@@ -433,16 +443,7 @@ TEST(CliEval, The3dStagesOnGroundTruthViewsOfTwoHands) {
   // 2D tips the 3D stages alone are measured through the real command. Two
   // hands meet the targets; three hands do not yet (ghosts from two
   // single-view tips, id switches: README).
-  const auto dir = mt::testing::TempDir() / "s";
-  ASSERT_EQ(Exec("simulate --out " + dir.string() + " --frames 150 --seed 6 --hands 2").code, 0);
-  const CmdResult r = Exec("eval " + dir.string() + " --oracle-views 0.5");
-  ASSERT_EQ(r.code, 0) << r.err;
-  const auto j = nlohmann::json::parse(LastLine(r.out));
-  EXPECT_GE(j["recall"].get<double>(), 0.97);
-  EXPECT_GE(j["precision"].get<double>(), 0.97);
-  EXPECT_LE(j["rms_3d_mm"].get<double>(), 2.0);
-  EXPECT_GE(j["touch_accuracy"].get<double>(), 0.98);
-  EXPECT_LE(j["id_switches"].get<int>(), 1);
+  ExpectEvalOfSimulated("s", "--frames 150 --seed 6 --hands 2", " --oracle-views 0.5", {0.97, 0.97, 2.0, 0.98, 1});
 }
 
 TEST(CliTrack, OscdumpReceivesTuioBundles) {
