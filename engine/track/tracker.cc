@@ -46,13 +46,6 @@ double ImageYawDeg(const CameraModel& camera, const cv::Point3d& tip, const cv::
   return std::atan2(t.y - k.y, t.x - k.x) * 180 / CV_PI;
 }
 
-namespace {
-double AngleDiff(double a, double b) {
-  double d = std::fmod(a - b + 540.0, 360.0) - 180.0;
-  return std::abs(d);
-}
-}  // namespace
-
 FingertipTracker::FingertipTracker(TrackerOptions options) : options_(options) { options_.Check(); }
 
 std::vector<cv::Point3d> FingertipTracker::Predict(double time_s) const {
@@ -75,9 +68,11 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
       double d = cv::norm(cv::Vec3d(meas[m].point_in_display - pred[t]));
       const double distance = d;
       if (meas[m].direction && tracks_[t].tip.has_direction) {
-        double yaw, pitch;
-        DirectionAngles(*meas[m].direction, &yaw, &pitch);
-        d += options_.angle_weight_mm_per_deg * std::min(90.0, AngleDiff(yaw, tracks_[t].tip.yaw_deg));
+        // The angle between the two 3D directions, not their yaws: a steep
+        // finger's yaw is ill-defined (a few degrees of tilt swing it by tens).
+        const cv::Vec3d td = DirectionFromAngles(tracks_[t].tip.yaw_deg, tracks_[t].tip.pitch_deg);
+        const double cosine = std::clamp(meas[m].direction->dot(td), -1.0, 1.0);
+        d += options_.angle_weight_mm_per_deg * std::min(90.0, std::acos(cosine) * 180 / CV_PI);
       }
       // The gate is on position alone: the direction only ranks candidates
       // (image yaw is noisy and sometimes flips; as a veto it broke tracks).

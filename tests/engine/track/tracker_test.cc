@@ -98,5 +98,37 @@ TEST(FingertipTracker, AFlippedDirectionDoesNotBreakTheTrack) {
   EXPECT_EQ(ids.size(), 1u);
 }
 
+// A steep finger's yaw is ill-defined: tilting it by a few degrees swings
+// the yaw by tens. Direction disagreement is the angle between the 3D
+// directions, so a ghost 17 mm above the tip (correspondence of two cameras'
+// detections up the shaft) whose yaw happens to match the track's does not
+// take the track from the tip whose yaw swung (on the default session it
+// did, and the finger got a new id).
+TEST(FingertipTracker, ASteepFingersSwingingYawDoesNotHandItsTrackToAGhost) {
+  auto tip = [](double z, double yaw, double pitch) {
+    stereo::Fingertip3d t;
+    t.point_in_display = {300, 80, z};
+    t.views = 3;
+    t.direction = DirectionFromAngles(yaw, pitch);
+    return t;
+  };
+  FingertipTracker tracker;
+  int id = -1;
+  for (int f = 0; f < 20; ++f) {
+    const double z = 15 - 0.5 * f;  // coming down to the glass
+    std::vector<stereo::Fingertip3d> m = {tip(z, f < 10 ? 80 : 10, 80)};
+    if (f >= 10) m.push_back(tip(z + 17, 80, 45));
+    const auto out = tracker.Update(f / 30.0, m);
+    if (f == 5) {
+      ASSERT_EQ(out.size(), 1u);
+      id = out[0].id;
+    }
+    if (f < 10) continue;
+    bool on_tip = false;
+    for (const auto& t : out) on_tip |= t.id == id && std::abs(t.position.z - z) < 2;
+    EXPECT_TRUE(on_tip) << "frame " << f << ": track " << id << " left the tip";
+  }
+}
+
 }  // namespace
 }  // namespace mt::track
