@@ -20,6 +20,7 @@ const TrackerOptionInfo kTable[] = {
     {"smoothing", "0..1", "Weight of each measurement in a track's position, velocity and angles (1: no smoothing)", &O::smoothing, 0.01, 1},
     {"coast_decay", "0..1", "A track not seen keeps this fraction of its velocity each frame (a finger that vanished has more often stopped than flown on)", &O::coast_decay, 0, 1},
     {"min_separation_mm", "mm", "Two fingertips closer than this are one tip seen twice (a finger is about 16 mm thick; correspondence offers a second hypothesis of one tip up to about 12 mm off)", &O::min_separation_mm, 0, 50},
+    {"min_stack_mm", "mm", "... and a fingertip right above another is this much higher: two cameras' detections up a finger's shaft meet in a ghost 15-20 mm over its tip (0: min_separation_mm alone)", &O::min_stack_mm, 0, 100},
 };
 }  // namespace
 
@@ -152,8 +153,14 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
   // min_separation_mm to another is one tip seen twice (two correspondence
   // hypotheses of one finger, one often with a wrong direction), not a
   // second finger. The track with the longer history keeps the tip.
+  // Over the height the limit stretches to min_stack_mm: the space right
+  // above a fingertip is its own finger's, and two cameras' detections up the
+  // shaft meet there in a ghost.
   auto same_tip = [&](const cv::Point3d& a, const cv::Point3d& b) {
-    return cv::norm(cv::Vec3d(a - b)) <= options_.min_separation_mm;
+    const double side = options_.min_separation_mm, up = std::max(side, options_.min_stack_mm);
+    if (side <= 0) return false;
+    const double h = std::hypot(a.x - b.x, a.y - b.y) / side, v = (a.z - b.z) / up;
+    return h * h + v * v <= 1;
   };
   std::vector<char> merged(tracks_.size(), 0);
   for (size_t i = 0; i < tracks_.size(); ++i)

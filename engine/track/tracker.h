@@ -29,6 +29,7 @@ struct TrackerOptions {
   double smoothing = 0.6;         // weight of the measurement in each update (0..1]
   double coast_decay = 0.5;       // a track not seen this frame keeps this fraction of its velocity [0..1]
   double min_separation_mm = 15;  // two fingertips' lowest points are further apart (a finger is ~16 mm thick): closer is one tip seen twice
+  double min_stack_mm = 20;       // ... and one tip right above another (within min_separation sideways) is further up than this
   // Throws std::invalid_argument naming the first field out of its range.
   void Check() const;
 };

@@ -130,5 +130,27 @@ TEST(FingertipTracker, ASteepFingersSwingingYawDoesNotHandItsTrackToAGhost) {
   }
 }
 
+// Two cameras' detections up a finger's shaft meet in a ghost 15-20 mm above
+// its tip and a few mm aside (seen on the default session: a track of its
+// own for twelve frames). The space right above a fingertip is its finger's:
+// that is one tip, while tips side by side a finger apart stay two (above).
+std::size_t MostTracksWithAGhostAbove(TrackerOptions options) {
+  FingertipTracker tracker(options);
+  std::size_t most = 0;
+  for (int f = 0; f < 15; ++f) {
+    std::vector<stereo::Fingertip3d> m = {Tip(300, 80, 2, 70)};
+    if (f >= 3) m.push_back(Tip(304, 83.5, 19, 90));
+    most = std::max(most, tracker.Update(f / 30.0, m).size());
+  }
+  return most;
+}
+
+TEST(FingertipTracker, AGhostRightAboveATipIsNoSecondTrack) {
+  EXPECT_EQ(MostTracksWithAGhostAbove({}), 1u);
+  TrackerOptions no_rule;
+  no_rule.min_stack_mm = 0;
+  EXPECT_EQ(MostTracksWithAGhostAbove(no_rule), 2u);
+}
+
 }  // namespace
 }  // namespace mt::track
