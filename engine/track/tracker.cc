@@ -16,6 +16,7 @@ const TrackerOptionInfo kTable[] = {
     {"angle_weight_mm_per_deg", "mm/deg", "A finger's direction disagreeing with a track's counts like this much distance per degree (ranks candidates, never vetoes)", &O::angle_weight_mm_per_deg, 0, 5},
     {"max_missed_frames", "frames", "A track not seen for longer ends; until then a tip that comes back keeps its id", &O::max_missed_frames, 0, 300},
     {"report_missed_frames", "frames", "A track not seen is reported, by its prediction, for at most this many frames", &O::report_missed_frames, 0, 300},
+    {"coast_min_hits", "frames", "... and only once it has been seen this many frames (a ghost of two detections that met by chance flashes for two or three)", &O::coast_min_hits, 0, 300},
     {"confirm_frames", "frames", "A new track is reported once seen this many frames in a row", &O::confirm_frames, 1, 30},
     {"smoothing", "0..1", "Weight of each measurement in a track's position, velocity and angles (1: no smoothing)", &O::smoothing, 0.01, 1},
     {"coast_decay", "0..1", "A track not seen keeps this fraction of its velocity each frame (a finger that vanished has more often stopped than flown on)", &O::coast_decay, 0, 1},
@@ -196,7 +197,11 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     const double z = t.tip.position.z;
     if (t.tip.touching) t.tip.touching = z <= options_.touch_mm + options_.hysteresis_mm;
     else t.tip.touching = z <= options_.touch_mm;
-    if (t.hits >= options_.confirm_frames && t.tip.missed_frames <= options_.report_missed_frames) out.push_back(t.tip);
+    // A track seen only a few times that is missed now was more often a
+    // flash of two detections that met by chance than a finger: it is not
+    // reported by prediction.
+    const double report = t.hits >= options_.coast_min_hits ? options_.report_missed_frames : 0;
+    if (t.hits >= options_.confirm_frames && t.tip.missed_frames <= report) out.push_back(t.tip);
   }
   return out;
 }

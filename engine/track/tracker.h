@@ -25,6 +25,7 @@ struct TrackerOptions {
   double angle_weight_mm_per_deg = 0.3;  // direction disagreement counts like this much distance
   double max_missed_frames = 30;  // a track not seen for longer ends (its id is kept until then)
   double report_missed_frames = 3;  // ... but it is reported, by prediction, only this long
+  double coast_min_hits = 4;      // ... and only once it was seen this many frames
   double confirm_frames = 2;      // a new track is reported after this many frames in a row
   double smoothing = 0.6;         // weight of the measurement in each update (0..1]
   double coast_decay = 0.5;       // a track not seen this frame keeps this fraction of its velocity [0..1]

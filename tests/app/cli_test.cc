@@ -432,10 +432,11 @@ void ExpectEvalOfSimulated(const std::string& name, const std::string& simulate_
 
 TEST(CliEval, TheWholeTrackerOnThreeHandsHoldsItsMeasuredLevel) {
   // End to end with our 2D detector, as a floor that catches a regression
-  // (README: seed 6, 3 hands, 90 frames: recall 0.98, precision 0.81,
-  // 1.8 mm, no switch; precision was 0.78 before the detector dropped the
+  // (README: seed 6, 3 hands, 90 frames: recall 0.98, precision 0.91,
+  // 1.8 mm, no switch; precision was 0.81 before the tracker stopped carrying
+  // on brief ghosts by prediction, 0.78 before the detector dropped the
   // round ends of fists and palms).
-  ExpectEvalOfSimulated("s3", "--frames 90 --seed 6 --hands 3", "", {0.95, 0.80, 2.0, 0.98, 1});
+  ExpectEvalOfSimulated("s3", "--frames 90 --seed 6 --hands 3", "", {0.95, 0.88, 2.0, 0.98, 1});
 }
 
 TEST(CliEval, The3dStagesOnGroundTruthViewsOfTwoHands) {

@@ -152,5 +152,29 @@ TEST(FingertipTracker, AGhostRightAboveATipIsNoSecondTrack) {
   EXPECT_EQ(MostTracksWithAGhostAbove(no_rule), 2u);
 }
 
+// Frames in which a tip seen in frames [0, seen) is reported, over ten
+// frames; after `seen` it is missed.
+int FramesReported(TrackerOptions options, int seen) {
+  FingertipTracker tracker(options);
+  int reported = 0;
+  for (int f = 0; f < 10; ++f) {
+    std::vector<stereo::Fingertip3d> m;
+    if (f < seen) m.push_back(Tip(200, 80, 10, 90));
+    reported += tracker.Update(f / 30.0, m).empty() ? 0 : 1;
+  }
+  return reported;
+}
+
+// Two detections that meet by chance make a ghost for two or three frames; it
+// is not carried on by prediction. A finger seen longer is, for up to
+// report_missed_frames, when it is missed.
+TEST(FingertipTracker, AFlashOfAFewFramesIsNotCarriedOnByPrediction) {
+  TrackerOptions o;
+  EXPECT_EQ(FramesReported(o, 3), 2);  // frames 1 and 2 (confirmed at 2 hits)
+  EXPECT_EQ(FramesReported(o, 5), 4 + 3);
+  o.coast_min_hits = 0;
+  EXPECT_EQ(FramesReported(o, 3), 2 + 3);
+}
+
 }  // namespace
 }  // namespace mt::track
