@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <stdexcept>
+#include <tuple>
 
 namespace mt::track {
 
@@ -20,6 +21,9 @@ const TrackerOptionInfo kTable[] = {
     {"confirm_frames", "frames", "A new track is reported once seen this many frames in a row", &O::confirm_frames, 1, 30},
     {"smoothing", "0..1", "Weight of each measurement in a track's position, velocity and angles (1: no smoothing)", &O::smoothing, 0.01, 1},
     {"coast_decay", "0..1", "A track not seen keeps this fraction of its velocity each frame (a finger that vanished has more often stopped than flown on)", &O::coast_decay, 0, 1},
+    {"single_view_gate_mm", "mm", "A track no 3D fingertip continues follows the sight line of a tip only one camera sees, if it passes this near the track's prediction (0: off)", &O::single_view_gate_mm, 0, 50},
+    {"single_view_min_hits", "frames", "... if the track was seen in 3D this many frames (a ghost must not live on in one camera)", &O::single_view_min_hits, 0, 1000},
+    {"single_view_max_frames", "frames", "... and for at most this many frames in a row (the depth along the line is the prediction's guess)", &O::single_view_max_frames, 0, 300},
     {"min_separation_mm", "mm", "Two fingertips closer than this are one tip seen twice (a finger is about 16 mm thick; correspondence offers a second hypothesis of one tip up to about 12 mm off)", &O::min_separation_mm, 0, 50},
     {"min_stack_mm", "mm", "... and a fingertip right above another is this much higher: two cameras' detections up a finger's shaft meet in a ghost 15-20 mm over its tip (0: min_separation_mm alone)", &O::min_stack_mm, 0, 100},
 };
@@ -59,7 +63,8 @@ std::vector<cv::Point3d> FingertipTracker::Predict(double time_s) const {
   return out;
 }
 
-std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vector<stereo::Fingertip3d>& meas) {
+std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vector<stereo::Fingertip3d>& meas,
+                                                 const std::vector<SightLine>& rays) {
   const int nt = static_cast<int>(tracks_.size()), nm = static_cast<int>(meas.size());
   // Cost of each track-measurement pairing: distance to the prediction, plus
   // direction disagreement; beyond the gate, no pairing.
@@ -109,11 +114,59 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
       if (bm >= 0) best[t] = bm, used[bm] = 1;
     }
   }
+  // Tracks no 3D tip continues: the nearest one-camera sight line within the
+  // gate, each line to one track, nearest pairs first.
+  std::vector<std::optional<cv::Point3d>> along_ray(nt);
+  std::vector<cv::Vec3d> ray_dir(nt);
+  if (options_.single_view_gate_mm > 0 && !rays.empty()) {
+    std::vector<std::tuple<double, int, int>> pairs;
+    for (int t = 0; t < nt; ++t) {
+      // Only a track with a history (a ghost seen once in one camera must not
+      // live on), and not for long: the depth along the line is a guess.
+      if (best[t] >= 0 || tracks_[t].hits < options_.single_view_min_hits ||
+          tracks_[t].single_view_frames >= options_.single_view_max_frames)
+        continue;
+      const cv::Vec3d p(pred[t].x, pred[t].y, pred[t].z);
+      for (int k = 0; k < static_cast<int>(rays.size()); ++k) {
+        const double s = (p - rays[k].origin).dot(rays[k].dir);
+        if (s <= 0) continue;
+        const double off = cv::norm(rays[k].origin + s * rays[k].dir - p);
+        if (off <= options_.single_view_gate_mm) pairs.emplace_back(off, t, k);
+      }
+    }
+    std::sort(pairs.begin(), pairs.end());
+    std::vector<char> ray_used(rays.size(), 0);
+    for (const auto& [off, t, k] : pairs) {
+      if (along_ray[t] || ray_used[k]) continue;
+      ray_used[k] = 1;
+      const cv::Vec3d p(pred[t].x, pred[t].y, pred[t].z);
+      const cv::Vec3d q = rays[k].origin + (p - rays[k].origin).dot(rays[k].dir) * rays[k].dir;
+      along_ray[t] = cv::Point3d(q[0], q[1], q[2]);
+      ray_dir[t] = rays[k].dir;
+    }
+  }
   std::vector<char> taken(nm, 0);
   const double a = options_.smoothing;
   for (int t = 0; t < nt; ++t) {
     Track& tr = tracks_[t];
     const double dt = std::max(1e-6, time_s - tr.last_time_s);
+    if (best[t] < 0 && along_ray[t]) {
+      // One camera sees it: move to its sight line, keep the direction.
+      const cv::Point3d p = pred[t] * (1 - a) + *along_ray[t] * a;
+      cv::Vec3d v = tr.tip.velocity_mm_s * (1 - a) + cv::Vec3d(p - tr.tip.position) / dt * a;
+      // Along the sight line nothing is seen: that part of the velocity
+      // slows down as when coasting.
+      const cv::Vec3d ray = ray_dir[t];
+      v -= (1 - options_.coast_decay) * v.dot(ray) * ray;
+      tr.tip.acceleration_mm_s2 = (v - tr.tip.velocity_mm_s) / dt;
+      tr.tip.velocity_mm_s = v;
+      tr.tip.position = p;
+      tr.tip.predicted = false;
+      tr.tip.missed_frames = 0;
+      ++tr.single_view_frames;
+      tr.last_time_s = time_s;
+      continue;
+    }
     if (best[t] < 0) {
       // Bridge the gap by prediction, slowing down: a finger that vanished
       // has more often stopped (resting, hidden) than flown on.
@@ -146,6 +199,7 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     }
     tr.tip.predicted = false;
     tr.tip.missed_frames = 0;
+    tr.single_view_frames = 0;
     ++tr.hits;
     tr.last_time_s = time_s;
   }

@@ -29,6 +29,9 @@ struct TrackerOptions {
   double confirm_frames = 2;      // a new track is reported after this many frames in a row
   double smoothing = 0.6;         // weight of the measurement in each update (0..1]
   double coast_decay = 0.5;       // a track not seen this frame keeps this fraction of its velocity [0..1]
+  double single_view_gate_mm = 8; // a track no 3D tip continues follows a one-camera sight line this near its prediction (0: off)
+  double single_view_min_hits = 30;   // ... if it was seen in 3D this many frames
+  double single_view_max_frames = 10; // ... and for at most this many frames in a row
   double min_separation_mm = 15;  // two fingertips' lowest points are further apart (a finger is ~16 mm thick): closer is one tip seen twice
   double min_stack_mm = 20;       // ... and one tip right above another (within min_separation sideways) is further up than this
   // Throws std::invalid_argument naming the first field out of its range.
@@ -52,13 +55,23 @@ struct TrackedTip {
   bool predicted = false;         // not measured this frame
 };
 
+struct SightLine {
+  cv::Vec3d origin, dir;  // display frame; dir unit
+};
+
 class FingertipTracker {
  public:
   explicit FingertipTracker(TrackerOptions options = {});
   // Where the live tracks expect a tip at time_s (for correspondence's history cue).
   std::vector<cv::Point3d> Predict(double time_s) const;
   // One frame's 3D fingertips; returns the confirmed tracks.
-  std::vector<TrackedTip> Update(double time_s, const std::vector<stereo::Fingertip3d>& measurements);
+  // rays: the sight lines (display frame, unit direction) of the tips that
+  // only one camera sees this frame (detections no 3D fingertip used). A
+  // track no 3D fingertip continues follows a ray that passes its
+  // prediction within single_view_gate_mm: to the ray's point nearest the
+  // prediction (the depth along the ray is the prediction's).
+  std::vector<TrackedTip> Update(double time_s, const std::vector<stereo::Fingertip3d>& measurements,
+                                 const std::vector<SightLine>& rays = {});
   const TrackerOptions& options() const { return options_; }
 
  private:
@@ -66,6 +79,7 @@ class FingertipTracker {
     TrackedTip tip;
     double last_time_s = 0;
     int hits = 0;
+    int single_view_frames = 0;  // in a row, followed along one camera's sight line
   };
   TrackerOptions options_;
   std::vector<Track> tracks_;

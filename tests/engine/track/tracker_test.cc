@@ -176,5 +176,56 @@ TEST(FingertipTracker, AFlashOfAFewFramesIsNotCarriedOnByPrediction) {
   EXPECT_EQ(FramesReported(o, 3), 2 + 3);
 }
 
+// A finger moving along x is seen in 3D for `history` frames, then by one
+// camera only (its sight line from a camera at (x, -300, 40)) for ten
+// frames, then in 3D again. Returns per frame whether a measured (not
+// predicted) track was reported, and the ids reported.
+struct OneCameraRun {
+  std::vector<char> measured;
+  std::set<int> ids;
+  double worst_mm = 0;  // worst reported distance from the finger in the one-camera frames
+};
+OneCameraRun OneCameraGap(TrackerOptions options, int history) {
+  FingertipTracker tracker(options);
+  OneCameraRun run;
+  for (int f = 0; f < history + 20; ++f) {
+    const cv::Point3d tip(100 + 2 * f, 80, 2);
+    std::vector<stereo::Fingertip3d> m;
+    std::vector<SightLine> rays;
+    if (f < history || f >= history + 10) {
+      m.push_back(Tip(tip.x, tip.y, tip.z, 0));
+    } else {
+      const cv::Vec3d origin(tip.x, -300, 40), to(tip.x, tip.y, tip.z);
+      rays.push_back({origin, (to - origin) / cv::norm(to - origin)});
+    }
+    bool measured = false;
+    for (const auto& t : tracker.Update(f / 30.0, m, rays)) {
+      run.ids.insert(t.id);
+      measured |= !t.predicted;
+      if (!m.empty()) continue;
+      run.worst_mm = std::max(run.worst_mm, cv::norm(cv::Vec3d(t.position - tip)));
+    }
+    run.measured.push_back(measured);
+  }
+  return run;
+}
+
+// The other cameras miss a finger for a few frames while one still sees it:
+// the track follows that camera's sight line (measured, within a few mm)
+// instead of coasting for three frames and vanishing. A track with little
+// history is not carried on that way.
+TEST(FingertipTracker, OneCameraCarriesAnEstablishedTrackThroughAGap) {
+  const OneCameraRun run = OneCameraGap({}, 40);
+  for (int f = 40; f < 50; ++f) EXPECT_TRUE(run.measured[f]) << "frame " << f;
+  EXPECT_EQ(run.ids.size(), 1u);
+  EXPECT_LT(run.worst_mm, 3.0);
+  TrackerOptions off;
+  off.single_view_gate_mm = 0;
+  const OneCameraRun coasting = OneCameraGap(off, 40);
+  EXPECT_FALSE(coasting.measured[44]);
+  const OneCameraRun young = OneCameraGap({}, 10);
+  EXPECT_FALSE(young.measured[14]);
+}
+
 }  // namespace
 }  // namespace mt::track
