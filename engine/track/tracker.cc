@@ -247,6 +247,9 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
   std::vector<TrackedTip> out;
   for (auto& t : tracks_) {
     ++t.tip.age_frames;
+    // A fingertip's lowest point is never under the glass: triangulation
+    // noise that puts it there is taken back to the surface.
+    t.tip.position.z = std::max(0.0, t.tip.position.z);
     // Touch with hysteresis.
     const double z = t.tip.position.z;
     if (t.tip.touching) t.tip.touching = z <= options_.touch_mm + options_.hysteresis_mm;

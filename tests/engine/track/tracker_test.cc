@@ -227,5 +227,16 @@ TEST(FingertipTracker, OneCameraCarriesAnEstablishedTrackThroughAGap) {
   EXPECT_FALSE(young.measured[14]);
 }
 
+// Triangulation noise can put a touching tip under the glass; the report
+// keeps it on the surface (a fingertip's lowest point never is below it).
+TEST(FingertipTracker, ATipUnderTheGlassIsReportedOnIt) {
+  FingertipTracker tracker;
+  std::vector<TrackedTip> out;
+  for (int f = 0; f < 5; ++f) out = tracker.Update(f / 30.0, {Tip(200, 80, -3, 90)});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].position.z, 0.0);
+  EXPECT_TRUE(out[0].touching);
+}
+
 }  // namespace
 }  // namespace mt::track
