@@ -19,6 +19,7 @@ const TrackerOptionInfo kTable[] = {
     {"report_missed_frames", "frames", "A track not seen is reported, by its prediction, for at most this many frames", &O::report_missed_frames, 0, 300},
     {"coast_min_hits", "frames", "... and only once it has been seen this many frames (a ghost of two detections that met by chance flashes for two or three)", &O::coast_min_hits, 0, 300},
     {"confirm_frames", "frames", "A new track is reported once seen this many frames in a row", &O::confirm_frames, 1, 30},
+    {"confirm_views", "cameras", "... or at once when this many cameras agree on it (false tips are two-view ones; 0: off)", &O::confirm_views, 0, 16},
     {"smoothing", "0..1", "Weight of each measurement in a track's position, velocity and angles (1: no smoothing)", &O::smoothing, 0.01, 1},
     {"coast_decay", "0..1", "A track not seen keeps this fraction of its velocity each frame (a finger that vanished has more often stopped than flown on)", &O::coast_decay, 0, 1},
     {"single_view_gate_mm", "mm", "A track no 3D fingertip continues follows the sight line of a tip only one camera sees, if it passes this near the track's prediction (0: off)", &O::single_view_gate_mm, 0, 50},
@@ -201,6 +202,7 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     tr.tip.missed_frames = 0;
     tr.single_view_frames = 0;
     ++tr.hits;
+    tr.most_views = std::max(tr.most_views, m.views);
     tr.last_time_s = time_s;
   }
   // Two fingertips' lowest points are at least about a finger's thickness
@@ -242,6 +244,7 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     if (meas[m].direction) DirectionAngles(*meas[m].direction, &t.tip.yaw_deg, &t.tip.pitch_deg), t.tip.has_direction = true;
     t.last_time_s = time_s;
     t.hits = 1;
+    t.most_views = meas[m].views;
     tracks_.push_back(t);
   }
   std::vector<TrackedTip> out;
@@ -258,7 +261,8 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     // flash of two detections that met by chance than a finger: it is not
     // reported by prediction.
     const double report = t.hits >= options_.coast_min_hits ? options_.report_missed_frames : 0;
-    if (t.hits >= options_.confirm_frames && t.tip.missed_frames <= report) out.push_back(t.tip);
+    const bool confirmed = t.hits >= options_.confirm_frames || (options_.confirm_views > 0 && t.most_views >= options_.confirm_views);
+    if (confirmed && t.tip.missed_frames <= report) out.push_back(t.tip);
   }
   return out;
 }

@@ -27,6 +27,7 @@ struct TrackerOptions {
   double report_missed_frames = 3;  // ... but it is reported, by prediction, only this long
   double coast_min_hits = 4;      // ... and only once it was seen this many frames
   double confirm_frames = 2;      // a new track is reported after this many frames in a row
+  double confirm_views = 3;       // ... or at once when this many cameras see it
   double smoothing = 0.6;         // weight of the measurement in each update (0..1]
   double coast_decay = 0.5;       // a track not seen this frame keeps this fraction of its velocity [0..1]
   double single_view_gate_mm = 8; // a track no 3D tip continues follows a one-camera sight line this near its prediction (0: off)
@@ -79,6 +80,7 @@ class FingertipTracker {
     TrackedTip tip;
     double last_time_s = 0;
     int hits = 0;
+    int most_views = 0;          // the most cameras that saw it in one frame
     int single_view_frames = 0;  // in a row, followed along one camera's sight line
   };
   TrackerOptions options_;

@@ -238,5 +238,23 @@ TEST(FingertipTracker, ATipUnderTheGlassIsReportedOnIt) {
   EXPECT_TRUE(out[0].touching);
 }
 
+// A tip three cameras agree on is reported in its first frame; a two-view
+// one (false tips are) waits for a second frame.
+TEST(FingertipTracker, ATipThreeCamerasSeeIsReportedAtOnce) {
+  for (int views : {2, 3}) {
+    FingertipTracker tracker;
+    stereo::Fingertip3d m = Tip(200, 80, 5, 90);
+    m.views = views;
+    EXPECT_EQ(tracker.Update(0, {m}).size(), views >= 3 ? 1u : 0u) << views << " views";
+    EXPECT_EQ(tracker.Update(1 / 30.0, {m}).size(), 1u) << views << " views";
+  }
+  TrackerOptions off;
+  off.confirm_views = 0;
+  FingertipTracker tracker(off);
+  stereo::Fingertip3d m = Tip(200, 80, 5, 90);
+  m.views = 3;
+  EXPECT_TRUE(tracker.Update(0, {m}).empty());
+}
+
 }  // namespace
 }  // namespace mt::track
