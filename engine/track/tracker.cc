@@ -175,6 +175,7 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
       tr.tip.velocity_mm_s *= options_.coast_decay;
       tr.tip.predicted = true;
       ++tr.tip.missed_frames;
+      tr.streak = 0;
       tr.last_time_s = time_s;
       continue;
     }
@@ -202,7 +203,8 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     tr.tip.missed_frames = 0;
     tr.single_view_frames = 0;
     ++tr.hits;
-    tr.most_views = std::max(tr.most_views, m.views);
+    ++tr.streak;
+    tr.confirmed |= tr.streak >= options_.confirm_frames || (options_.confirm_views > 0 && m.views >= options_.confirm_views);
     tr.last_time_s = time_s;
   }
   // Two fingertips' lowest points are at least about a finger's thickness
@@ -244,7 +246,8 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     if (meas[m].direction) DirectionAngles(*meas[m].direction, &t.tip.yaw_deg, &t.tip.pitch_deg), t.tip.has_direction = true;
     t.last_time_s = time_s;
     t.hits = 1;
-    t.most_views = meas[m].views;
+    t.streak = 1;
+    t.confirmed = t.streak >= options_.confirm_frames || (options_.confirm_views > 0 && meas[m].views >= options_.confirm_views);
     tracks_.push_back(t);
   }
   std::vector<TrackedTip> out;
@@ -261,8 +264,7 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     // flash of two detections that met by chance than a finger: it is not
     // reported by prediction.
     const double report = t.hits >= options_.coast_min_hits ? options_.report_missed_frames : 0;
-    const bool confirmed = t.hits >= options_.confirm_frames || (options_.confirm_views > 0 && t.most_views >= options_.confirm_views);
-    if (confirmed && t.tip.missed_frames <= report) out.push_back(t.tip);
+    if (t.confirmed && t.tip.missed_frames <= report) out.push_back(t.tip);
   }
   return out;
 }

@@ -80,7 +80,8 @@ class FingertipTracker {
     TrackedTip tip;
     double last_time_s = 0;
     int hits = 0;
-    int most_views = 0;          // the most cameras that saw it in one frame
+    int streak = 0;              // frames in a row it was measured in 3D
+    bool confirmed = false;      // seen confirm_frames in a row, or by confirm_views cameras at once
     int single_view_frames = 0;  // in a row, followed along one camera's sight line
   };
   TrackerOptions options_;

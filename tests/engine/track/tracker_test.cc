@@ -256,5 +256,19 @@ TEST(FingertipTracker, ATipThreeCamerasSeeIsReportedAtOnce) {
   EXPECT_TRUE(tracker.Update(0, {m}).empty());
 }
 
+// "Seen this many frames in a row": a two-view ghost that flashes in frames
+// 0, 3 and 6 is never reported; a tip seen in frames 0 and 1 is.
+TEST(FingertipTracker, ConfirmationNeedsFramesInARow) {
+  FingertipTracker flashing;
+  for (int f = 0; f < 8; ++f) {
+    std::vector<stereo::Fingertip3d> m;
+    if (f % 3 == 0) m.push_back(Tip(200, 80, 20, 90));
+    EXPECT_TRUE(flashing.Update(f / 30.0, m).empty()) << "frame " << f;
+  }
+  FingertipTracker steady;
+  steady.Update(0, {Tip(200, 80, 20, 90)});
+  EXPECT_EQ(steady.Update(1 / 30.0, {Tip(200, 80, 20, 90)}).size(), 1u);
+}
+
 }  // namespace
 }  // namespace mt::track
