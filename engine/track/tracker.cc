@@ -55,6 +55,10 @@ double ImageYawDeg(const CameraModel& camera, const cv::Point3d& tip, const cv::
 
 FingertipTracker::FingertipTracker(TrackerOptions options) : options_(options) { options_.Check(); }
 
+bool FingertipTracker::Confirms(int frames_in_a_row, int views) const {
+  return frames_in_a_row >= options_.confirm_frames || (options_.confirm_views > 0 && views >= options_.confirm_views);
+}
+
 std::vector<cv::Point3d> FingertipTracker::Predict(double time_s) const {
   std::vector<cv::Point3d> out;
   for (const auto& t : tracks_) {
@@ -204,7 +208,7 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     tr.single_view_frames = 0;
     ++tr.hits;
     ++tr.streak;
-    tr.confirmed |= tr.streak >= options_.confirm_frames || (options_.confirm_views > 0 && m.views >= options_.confirm_views);
+    tr.confirmed |= Confirms(tr.streak, m.views);
     tr.last_time_s = time_s;
   }
   // Two fingertips' lowest points are at least about a finger's thickness
@@ -247,7 +251,7 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     t.last_time_s = time_s;
     t.hits = 1;
     t.streak = 1;
-    t.confirmed = t.streak >= options_.confirm_frames || (options_.confirm_views > 0 && meas[m].views >= options_.confirm_views);
+    t.confirmed = Confirms(t.streak, meas[m].views);
     tracks_.push_back(t);
   }
   std::vector<TrackedTip> out;

@@ -1,10 +1,13 @@
 #pragma once
 // Fingertips tracked in 3D over time: persistent ids, a constant-velocity
 // prediction that bridges a short gap (occlusion, a missed frame) instead of
-// starting a new id, the finger's yaw and pitch smoothed over time (they
-// keep apart two fingers that come close while pointing differently), and
-// touch/hover from the height above the glass with hysteresis so a touch
-// does not flicker.
+// starting a new id, the sight line of the one camera that still sees a
+// finger the others miss, the finger's yaw and pitch smoothed over time
+// (they keep apart two fingers that come close while pointing differently),
+// and touch/hover from the height above the glass with hysteresis so a touch
+// does not flicker. A new track is reported once seen in frames in a row or
+// by three cameras at once; two tips closer than a finger's thickness (or
+// one right above another) are one.
 
 #include <optional>
 #include <span>
@@ -84,6 +87,8 @@ class FingertipTracker {
     bool confirmed = false;      // seen confirm_frames in a row, or by confirm_views cameras at once
     int single_view_frames = 0;  // in a row, followed along one camera's sight line
   };
+  // Whether a track measured this many frames in a row, by this many cameras now, is reported.
+  bool Confirms(int frames_in_a_row, int views) const;
   TrackerOptions options_;
   std::vector<Track> tracks_;
   int next_id_ = 0;
