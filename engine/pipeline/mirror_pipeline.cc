@@ -94,12 +94,14 @@ void MirrorPipeline::Finish(MirrorFrameResult& r, std::chrono::steady_clock::tim
   // The tips only one camera sees (no 3D fingertip used them): their sight
   // lines can carry a track on while the other cameras miss it.
   std::vector<track::SightLine> rays;
-  for (size_t c = 0; c < n; ++c)
-    for (size_t k = 0; k < views[c].size(); ++k) {
-      bool used = false;
-      for (const auto& f : r.fingertips) used |= f.detection[c] == static_cast<int>(k);
-      if (!used) rays.push_back({models_[c].CenterInDisplay(), models_[c].RayInDisplay(views[c][k].px)});
-    }
+  for (size_t c = 0; c < n; ++c) {
+    std::vector<char> used(views[c].size(), 0);
+    for (const auto& f : r.fingertips)
+      if (f.detection[c] >= 0) used[f.detection[c]] = 1;
+    const cv::Vec3d centre = models_[c].CenterInDisplay();
+    for (size_t k = 0; k < views[c].size(); ++k)
+      if (!used[k]) rays.push_back({centre, models_[c].RayInDisplay(views[c][k].px)});
+  }
   r.tracks = tracker_.Update(r.time_s, r.fingertips, rays);
   const auto t3 = Clock::now();
   r.detect_ms = Ms(t0, t1);

@@ -121,8 +121,7 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
   }
   // Tracks no 3D tip continues: the nearest one-camera sight line within the
   // gate, each line to one track, nearest pairs first.
-  std::vector<std::optional<cv::Point3d>> along_ray(nt);
-  std::vector<cv::Vec3d> ray_dir(nt);
+  std::vector<int> ray_of(nt, -1);
   if (options_.single_view_gate_mm > 0 && !rays.empty()) {
     std::vector<std::tuple<double, int, int>> pairs;
     for (int t = 0; t < nt; ++t) {
@@ -141,35 +140,38 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     }
     std::sort(pairs.begin(), pairs.end());
     std::vector<char> ray_used(rays.size(), 0);
-    for (const auto& [off, t, k] : pairs) {
-      if (along_ray[t] || ray_used[k]) continue;
-      ray_used[k] = 1;
-      const cv::Vec3d p(pred[t].x, pred[t].y, pred[t].z);
-      const cv::Vec3d q = rays[k].origin + (p - rays[k].origin).dot(rays[k].dir) * rays[k].dir;
-      along_ray[t] = cv::Point3d(q[0], q[1], q[2]);
-      ray_dir[t] = rays[k].dir;
-    }
+    for (const auto& [off, t, k] : pairs)
+      if (ray_of[t] < 0 && !ray_used[k]) ray_of[t] = k, ray_used[k] = 1;
   }
   std::vector<char> taken(nm, 0);
   const double a = options_.smoothing;
+  // A track seen at `seen`: position smoothed against the prediction, and
+  // velocity and acceleration from it; along `unseen` (a unit direction in
+  // which nothing was measured) the velocity slows down as when coasting.
+  auto move_to = [&](Track& tr, const cv::Point3d& predicted, const cv::Point3d& seen, double dt,
+                     const cv::Vec3d* unseen) {
+    const cv::Point3d p = predicted * (1 - a) + seen * a;
+    const cv::Vec3d v_new = cv::Vec3d(p - tr.tip.position) / dt;
+    cv::Vec3d v = tr.hits > 0 ? tr.tip.velocity_mm_s * (1 - a) + v_new * a : cv::Vec3d(0, 0, 0);
+    if (unseen) v -= (1 - options_.coast_decay) * v.dot(*unseen) * *unseen;
+    tr.tip.acceleration_mm_s2 = (v - tr.tip.velocity_mm_s) / dt;
+    tr.tip.velocity_mm_s = v;
+    tr.tip.position = p;
+    tr.tip.predicted = false;
+    tr.tip.missed_frames = 0;
+  };
   for (int t = 0; t < nt; ++t) {
     Track& tr = tracks_[t];
     const double dt = std::max(1e-6, time_s - tr.last_time_s);
-    if (best[t] < 0 && along_ray[t]) {
-      // One camera sees it: move to its sight line, keep the direction.
-      const cv::Point3d p = pred[t] * (1 - a) + *along_ray[t] * a;
-      cv::Vec3d v = tr.tip.velocity_mm_s * (1 - a) + cv::Vec3d(p - tr.tip.position) / dt * a;
-      // Along the sight line nothing is seen: that part of the velocity
-      // slows down as when coasting.
-      const cv::Vec3d ray = ray_dir[t];
-      v -= (1 - options_.coast_decay) * v.dot(ray) * ray;
-      tr.tip.acceleration_mm_s2 = (v - tr.tip.velocity_mm_s) / dt;
-      tr.tip.velocity_mm_s = v;
-      tr.tip.position = p;
-      tr.tip.predicted = false;
-      tr.tip.missed_frames = 0;
+    tr.last_time_s = time_s;
+    if (best[t] < 0 && ray_of[t] >= 0) {
+      // One camera sees it: move to its sight line's point nearest the
+      // prediction, keep the direction.
+      const SightLine& line = rays[ray_of[t]];
+      const cv::Vec3d p(pred[t].x, pred[t].y, pred[t].z);
+      const cv::Vec3d q = line.origin + (p - line.origin).dot(line.dir) * line.dir;
+      move_to(tr, pred[t], cv::Point3d(q[0], q[1], q[2]), dt, &line.dir);
       ++tr.single_view_frames;
-      tr.last_time_s = time_s;
       continue;
     }
     if (best[t] < 0) {
@@ -180,17 +182,11 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
       tr.tip.predicted = true;
       ++tr.tip.missed_frames;
       tr.streak = 0;
-      tr.last_time_s = time_s;
       continue;
     }
     const stereo::Fingertip3d& m = meas[best[t]];
     taken[best[t]] = 1;
-    const cv::Point3d p = pred[t] * (1 - a) + m.point_in_display * a;
-    const cv::Vec3d v_new = cv::Vec3d(p - tr.tip.position) / dt;
-    const cv::Vec3d v = tr.hits > 0 ? tr.tip.velocity_mm_s * (1 - a) + v_new * a : cv::Vec3d(0, 0, 0);
-    tr.tip.acceleration_mm_s2 = (v - tr.tip.velocity_mm_s) / dt;
-    tr.tip.velocity_mm_s = v;
-    tr.tip.position = p;
+    move_to(tr, pred[t], m.point_in_display, dt, nullptr);
     if (m.direction) {
       double yaw, pitch;
       DirectionAngles(*m.direction, &yaw, &pitch);
@@ -203,13 +199,10 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
         tr.tip.pitch_deg = tr.tip.pitch_deg * (1 - a) + pitch * a;
       }
     }
-    tr.tip.predicted = false;
-    tr.tip.missed_frames = 0;
     tr.single_view_frames = 0;
     ++tr.hits;
     ++tr.streak;
     tr.confirmed |= Confirms(tr.streak, m.views);
-    tr.last_time_s = time_s;
   }
   // Two fingertips' lowest points are at least about a finger's thickness
   // apart, whichever way they point: a track or a measurement closer than
