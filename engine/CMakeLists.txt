@@ -38,7 +38,7 @@ mt_add_library(mt_stereo
 
 mt_add_library(mt_mirror
   SOURCES mirror/detector_options.cc mirror/edge_lines.cc mirror/mirror_geometry.cc
-          mirror/reflection_pairs.cc mirror/detector.cc mirror/detection_score.cc
+          mirror/reflection_pairs.cc mirror/detector.cc mirror/detection_score.cc mirror/fast_image.cc
   DEPS mt_io opencv_imgproc)
 
 mt_add_library(mt_hand

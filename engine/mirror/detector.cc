@@ -543,12 +543,13 @@ namespace {
 
 // Sobel gradients and Canny of an 8-bit grey image (outputs of the right
 // size are written in place).
-void GradientsAndCanny(const cv::Mat& grey, double low, double high, cv::Mat& dx, cv::Mat& dy, cv::Mat& edges) {
+void GradientsAndCanny(const cv::Mat& grey, double low, double high, cv::Mat& dx, cv::Mat& dy, cv::Mat& edges,
+                       CannyScratch& scratch) {
   CV_Assert(grey.type() == CV_8U);
   // Isolated: grey may be a view of a larger buffer; what lies outside it is not this image.
   cv::Sobel(grey, dx, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
   cv::Sobel(grey, dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
-  cv::Canny(dx, dy, edges, low, high);
+  Canny16(dx, dy, edges, low, high, false, scratch);  // cv::Canny(dx, dy, edges, low, high), twice as fast
 }
 
 // The lines of a Canny map whose top-left pixel is `origin` (full
@@ -584,7 +585,10 @@ cv::Mat DownscaleGreyInto(const cv::Mat& image, int factor, cv::Mat& grey) {
     image.copyTo(grey);
   if (factor == 1) return grey.clone();
   cv::Mat small;
-  cv::resize(grey, small, cv::Size(image.cols / factor, image.rows / factor), 0, 0, cv::INTER_AREA);
+  if (factor == 4 && grey.cols % 4 == 0 && grey.rows % 4 == 0)
+    AreaDownscale4(grey, small);  // cv::resize's INTER_AREA bit for bit, four times as fast
+  else
+    cv::resize(grey, small, cv::Size(image.cols / factor, image.rows / factor), 0, 0, cv::INTER_AREA);
   return small;
 }
 
@@ -844,13 +848,15 @@ void CameraDetector::LowResLines() {
     for (const auto& p : st.low_pairs) in_pair[p.finger] = in_pair[p.reflection] = 1;
     const double o = (f - 1) * 0.5;
     const double min_len = options_.min_edge_length_px;
+    std::vector<double> angle_deg(nl);  // each line's, once (not per pair)
+    for (int i = 0; i < nl; ++i) angle_deg[i] = st.low_joined[i].AngleDeg();
     for (int i = 0; i < nl; ++i) {
       const EdgeLine& la = st.low_joined[i];
       if (in_pair[i] || (la.y1 - la.y0) * f < min_len) continue;
       for (int j = i + 1; j < nl; ++j) {
         const EdgeLine& lb = st.low_joined[j];
         if (in_pair[j] || (lb.y1 - lb.y0) * f < min_len) continue;
-        const double angle = std::abs(la.AngleDeg() - lb.AngleDeg());
+        const double angle = std::abs(angle_deg[i] - angle_deg[j]);
         if (angle > 2 * options_.pair_angle_deg) continue;
         const double y = std::max(la.y1, lb.y1);
         const double width_px = std::abs(la.X(y) - lb.X(y)) * f;
@@ -861,7 +867,7 @@ void CameraDetector::LowResLines() {
         const auto g = geometry->GlassPoint(end + cv::Point2d(0, width_px));
         if (!g || !geometry->display().Contains(g->x, g->y, options_.display_margin_mm)) continue;
         const double md = geometry->MirrorDirectionDegFast(end);
-        if (std::abs(0.5 * (la.AngleDeg() + lb.AngleDeg()) - md) > options_.max_slope_deg) continue;
+        if (std::abs(0.5 * (angle_deg[i] + angle_deg[j]) - md) > options_.max_slope_deg) continue;
         const double width_mm = width_px / std::max(1e-9, geometry->PxPerMm(*g));
         if (width_mm < options_.min_finger_width_mm || width_mm > options_.max_finger_width_mm) continue;
         const double mid = 0.5 * (options_.min_finger_width_mm + options_.max_finger_width_mm);
@@ -906,7 +912,7 @@ void CameraDetector::LowResLines() {
       // between two edges can read as 18 mm.)
       if (line_used[i] && std::abs(used_width_mm[i] - typical_mm) <= options_.lone_edge_width_tolerance * typical_mm) continue;
       const cv::Point2d end(la.X(la.y1) * f + o, la.y1 * f + o);
-      const double lean_deg = std::abs(la.AngleDeg() - geometry->MirrorDirectionDegFast(end));
+      const double lean_deg = std::abs(angle_deg[i] - geometry->MirrorDirectionDegFast(end));
       if (lean_deg > options_.max_slope_deg) continue;
       const auto g0 = geometry->GlassPoint(end);
       double width_px = g0 ? typical_mm * geometry->PxPerMm(*g0) : 0;
@@ -961,9 +967,13 @@ void CameraDetector::LowResLines() {
   // Canny curves inside the interest areas, of a fingertip's width where
   // they stand on the glass, each get a window too.
   if (!geometry || options_.curve_end_windows < 0.5) return;
+  // cv::Canny(st.low_grey, low_canny, low, high, 3, true), which takes its
+  // Sobel gradients with the border replicated.
   cv::Mat low_canny;
-  cv::Canny(st.low_grey, low_canny, options_.canny_low_grey * kSobelPerGrey * 0.5,
-            options_.canny_high_grey * kSobelPerGrey * 0.5, 3, true);
+  cv::Sobel(st.low_grey, buffers_.low_dx, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE);
+  cv::Sobel(st.low_grey, buffers_.low_dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_REPLICATE);
+  Canny16(buffers_.low_dx, buffers_.low_dy, low_canny, options_.canny_low_grey * kSobelPerGrey * 0.5,
+          options_.canny_high_grey * kSobelPerGrey * 0.5, true, buffers_.canny);
   low_canny &= st.interest;
   const size_t paired_windows = st.low_fingers.size();
   for (const Cup& cup : FindCups(low_canny, 3, 1.0)) {
@@ -1037,13 +1047,15 @@ void CameraDetector::HighRes(const cv::Mat& image) {
   for (const cv::Rect& g : groups) {
     cv::Mat g_dx = b.box_dx(g), g_dy = b.box_dy(g), g_edges = b.box_edges(g), g_skin = b.box_skin(g);
     // The frame's grey is already in b.grey (the downscale made it).
-    GradientsAndCanny(b.grey(g), canny_low, canny_high, g_dx, g_dy, g_edges);
+    GradientsAndCanny(b.grey(g), canny_low, canny_high, g_dx, g_dy, g_edges, b.canny);
     if (skin) SkinMask(image(g), options_, g_skin);
     for (const EdgeLine& l : CannyLines(g_edges, g_dx, g.tl(), lo, jo, geometry, options_.max_slope_deg)) {
       st.high_lines.push_back(l);
       if (l.y1 - l.y0 >= lo.min_rows) all_lines.push_back(l);
     }
   }
+  std::vector<double> all_angles(all_lines.size());  // each line's, once (not per window)
+  for (size_t k = 0; k < all_lines.size(); ++k) all_angles[k] = all_lines[k].AngleDeg();
   st.stage_ms[static_cast<int>(Stage::kHighResEdges)] = MsSince(t_edges);
   const auto t_tips = Clock::now();
   for (const LowResFinger& finger : st.low_fingers) {
@@ -1057,7 +1069,9 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     // measured far worse: the area then leaks through softened outlines).
     const double noise = MedianAbs(dx) / 2.34;
     const std::vector<EdgeLine>* lines = &all_lines;
+    const std::vector<double>* angles = &all_angles;
     std::vector<EdgeLine> own_lines;  // of a smoothed window
+    std::vector<double> own_angles;
     if (noise > options_.max_noise_grey) {
       // Into a window of its own: `window` is a view of the frame.
       cv::Mat smoothed, grey;
@@ -1069,25 +1083,27 @@ void CameraDetector::HighRes(const cv::Mat& image) {
         grey = window;
       // Not into the box's buffers: other windows share them.
       dx = cv::Mat(), dy = cv::Mat(), edges = cv::Mat(), window_skin = cv::Mat();
-      GradientsAndCanny(grey, canny_low, canny_high, dx, dy, edges);
+      GradientsAndCanny(grey, canny_low, canny_high, dx, dy, edges, b.canny);
       if (skin) SkinMask(window, options_, window_skin);
       for (const EdgeLine& l : CannyLines(edges, dx, roi.tl(), lo, jo, geometry, options_.max_slope_deg))
-        if (l.y1 - l.y0 >= lo.min_rows) own_lines.push_back(l);
+        if (l.y1 - l.y0 >= lo.min_rows) own_lines.push_back(l), own_angles.push_back(l.AngleDeg());
       lines = &own_lines;
+      angles = &own_angles;
     }
     // Refine each of the finger's two edges with the best matching
     // full-resolution line in the window (near it at its end, same direction).
     EdgeLine left = finger.left, right = finger.right;
     double best_l = 1e9, best_r = 1e9;
-    static const std::vector<EdgeLine> kNone;
-    for (const EdgeLine& s : finger.single_edge ? kNone : *lines) {
+    const double coarse_angle[2] = {finger.left.AngleDeg(), finger.right.AngleDeg()};
+    for (size_t k = 0; k < (finger.single_edge ? 0 : lines->size()); ++k) {
+      const EdgeLine& s = (*lines)[k];
       const double mid = 0.5 * (s.y0 + s.y1);
       if (s.y1 < roi.y || s.y0 > roi.br().y || s.X(mid) < roi.x || s.X(mid) > roi.br().x) continue;
       for (int side = 0; side < 2; ++side) {
         const EdgeLine& coarse = side == 0 ? finger.left : finger.right;
         double y = std::min(s.y1, coarse.y1);
         double off = std::abs(s.X(y) - coarse.X(y));
-        double ang = std::abs(s.AngleDeg() - coarse.AngleDeg());
+        double ang = std::abs((*angles)[k] - coarse_angle[side]);
         if (off > 1.5 * st.factor + 2 || ang > 2 * options_.join_angle_deg) continue;
         double cost = off + 0.2 * ang - 0.02 * (std::min(s.y1, double(roi.br().y)) - std::max(s.y0, double(roi.y)));
         if (side == 0 && cost < best_l) best_l = cost, left = s;

@@ -26,6 +26,7 @@
 
 #include "engine/mirror/detector_options.h"
 #include "engine/mirror/edge_lines.h"
+#include "engine/mirror/fast_image.h"
 #include "engine/mirror/mirror_geometry.h"
 #include "engine/mirror/reflection_pairs.h"
 
@@ -219,6 +220,8 @@ class CameraDetector {
   // Canny itself (detector_bench).
   struct Buffers {
     cv::Mat grey, box_dx, box_dy, box_edges, box_skin;  // grey: the whole frame's; box_*: written in each window group's box
+    cv::Mat low_dx, low_dy;                               // the low-resolution image's gradients (its Canny curves)
+    CannyScratch canny;
   } buffers_;
   DetectorStages stages_;
 };

@@ -1,0 +1,150 @@
+#include "engine/mirror/fast_image.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <opencv2/core/hal/intrin.hpp>
+
+namespace mt::mirror {
+
+void AreaDownscale4(const cv::Mat& grey, cv::Mat& out) {
+  CV_Assert(grey.type() == CV_8U);
+  const int w = grey.cols / 4, h = grey.rows / 4;
+  out.create(h, w, CV_8U);
+  thread_local std::vector<uint16_t> columns;  // each column's sum over the block's four rows
+  columns.resize(static_cast<size_t>(4 * w));
+  uint16_t* col = columns.data();
+  for (int y = 0; y < h; ++y) {
+    const uint8_t* r0 = grey.ptr<uint8_t>(4 * y);
+    const uint8_t* r1 = grey.ptr<uint8_t>(4 * y + 1);
+    const uint8_t* r2 = grey.ptr<uint8_t>(4 * y + 2);
+    const uint8_t* r3 = grey.ptr<uint8_t>(4 * y + 3);
+    for (int x = 0; x < 4 * w; ++x) col[x] = static_cast<uint16_t>(r0[x] + r1[x] + r2[x] + r3[x]);
+    uint8_t* o = out.ptr<uint8_t>(y);
+    for (int x = 0; x < w; ++x) {
+      // Half to even without a branch: a remainder of 8 rounds up only when the quotient is odd.
+      const int sum = col[4 * x] + col[4 * x + 1] + col[4 * x + 2] + col[4 * x + 3];
+      o[x] = static_cast<uint8_t>((sum + 7 + ((sum >> 4) & 1)) >> 4);
+    }
+  }
+}
+
+void Canny16(const cv::Mat& dx, const cv::Mat& dy, cv::Mat& edges, double low_t, double high_t, bool l2,
+             CannyScratch& s) {
+  CV_Assert(dx.type() == CV_16S && dy.type() == CV_16S && dx.size() == dy.size());
+  const int w = dx.cols, h = dx.rows;
+  if (low_t > high_t) std::swap(low_t, high_t);
+  if (l2) {  // squared, as the magnitude is
+    low_t = std::min(32767.0, low_t), high_t = std::min(32767.0, high_t);
+    if (low_t > 0) low_t *= low_t;
+    if (high_t > 0) high_t *= high_t;
+  }
+  const int low = cvFloor(low_t), high = cvFloor(high_t);
+  const std::ptrdiff_t ms = w + 2;
+  s.magnitude.assign(static_cast<size_t>(3 * ms), 0);
+  s.map.resize(static_cast<size_t>(ms * (h + 2)));
+  std::memset(s.map.data(), 1, static_cast<size_t>(ms));
+  std::memset(s.map.data() + ms * (h + 1), 1, static_cast<size_t>(ms));
+  s.stack.clear();
+  // The previous, this and the next row's magnitude; the spare columns stay 0.
+  int32_t* rows[3] = {s.magnitude.data() + 1, s.magnitude.data() + ms + 1, s.magnitude.data() + 2 * ms + 1};
+  auto magnitude_row = [&](int y, int32_t* out) {
+    if (y >= h) {
+      std::memset(out, 0, static_cast<size_t>(w) * sizeof(int32_t));
+      return;
+    }
+    const int16_t* a = dx.ptr<int16_t>(y);
+    const int16_t* b = dy.ptr<int16_t>(y);
+    if (l2)
+      for (int x = 0; x < w; ++x) out[x] = int32_t(a[x]) * a[x] + int32_t(b[x]) * b[x];
+    else
+      for (int x = 0; x < w; ++x) out[x] = std::abs(int32_t(a[x])) + std::abs(int32_t(b[x]));
+  };
+  magnitude_row(0, rows[1]);
+  // tan(22.5 deg) in 15-bit fixed point: the gradient's direction is
+  // horizontal, vertical or one of the diagonals, decided in integers.
+  constexpr int kShift = 15;
+  const int tg22 = static_cast<int>(0.4142135623730950488016887242097 * (1 << kShift) + 0.5);
+  const cv::v_int32x4 v_low = cv::v_setall_s32(low), v_high = cv::v_setall_s32(high), v_tg22 = cv::v_setall_s32(tg22);
+  const cv::v_int32x4 zero = cv::v_setzero_s32();
+  for (int y = 0; y < h; ++y) {
+    magnitude_row(y + 1, rows[2]);
+    uint8_t* m = s.map.data() + ms * (y + 1) + 1;
+    std::memset(m - 1, 1, static_cast<size_t>(w + 2));
+    const int32_t *p = rows[0], *c = rows[1], *n = rows[2];
+    const int16_t* xr = dx.ptr<int16_t>(y);
+    const int16_t* yr = dy.ptr<int16_t>(y);
+    // A kept pixel: 2 (and on the stack) above `high`, else 0 (an edge if
+    // hysteresis reaches it).
+    auto keep = [&](int x, bool strong) {
+      if (strong) {
+        m[x] = 2;
+        s.stack.push_back(m + x);
+      } else {
+        m[x] = 0;
+      }
+    };
+    int x = 0;
+    for (; x + 4 <= w; x += 4) {
+      const cv::v_int32x4 v = cv::v_load(c + x);
+      const cv::v_int32x4 above_low = v > v_low;
+      if (!cv::v_signmask(above_low)) continue;
+      const cv::v_int32x4 xs = cv::v_load_expand(xr + x), ys = cv::v_load_expand(yr + x);
+      const cv::v_int32x4 ax = cv::v_reinterpret_as_s32(cv::v_abs(xs));
+      const cv::v_int32x4 ay = cv::v_reinterpret_as_s32(cv::v_abs(ys)) << kShift;
+      const cv::v_int32x4 tg22x = ax * v_tg22;
+      const cv::v_int32x4 tg67x = tg22x + (ax << (kShift + 1));
+      const cv::v_int32x4 horizontal = ay < tg22x, vertical = ay > tg67x;
+      const cv::v_int32x4 opposite = (xs ^ ys) < zero;  // the diagonal runs up-right
+      const cv::v_int32x4 keep_h = (v > cv::v_load(c + x - 1)) & (v >= cv::v_load(c + x + 1));
+      const cv::v_int32x4 keep_v = (v > cv::v_load(p + x)) & (v >= cv::v_load(n + x));
+      const cv::v_int32x4 before = cv::v_select(opposite, cv::v_load(p + x + 1), cv::v_load(p + x - 1));
+      const cv::v_int32x4 after = cv::v_select(opposite, cv::v_load(n + x - 1), cv::v_load(n + x + 1));
+      const cv::v_int32x4 keep_d = (v > before) & (v > after);
+      const cv::v_int32x4 kept = above_low & cv::v_select(horizontal, keep_h, cv::v_select(vertical, keep_v, keep_d));
+      unsigned bits = static_cast<unsigned>(cv::v_signmask(kept));
+      if (!bits) continue;
+      const unsigned strong = static_cast<unsigned>(cv::v_signmask(kept & (v > v_high)));
+      for (; bits; bits &= bits - 1) {
+        const int k = __builtin_ctz(bits);
+        keep(x + k, (strong >> k) & 1);
+      }
+    }
+    for (; x < w; ++x) {
+      const int v = c[x];
+      if (v <= low) continue;
+      const int xs = xr[x], ys = yr[x];
+      const int ax = std::abs(xs), ay = std::abs(ys) << kShift;
+      const int tg22x = ax * tg22, tg67x = tg22x + (ax << (kShift + 1));
+      bool kept;
+      if (ay < tg22x) {
+        kept = v > c[x - 1] && v >= c[x + 1];
+      } else if (ay > tg67x) {
+        kept = v > p[x] && v >= n[x];
+      } else {
+        const int sg = (xs ^ ys) < 0 ? -1 : 1;
+        kept = v > p[x - sg] && v > n[x + sg];
+      }
+      if (kept) keep(x, v > high);
+    }
+    int32_t* t = rows[0];
+    rows[0] = rows[1], rows[1] = rows[2], rows[2] = t;
+  }
+  // Hysteresis: every candidate 8-connected to an edge pixel is one.
+  const std::ptrdiff_t around[8] = {-1, 1, -ms - 1, -ms, -ms + 1, ms - 1, ms, ms + 1};
+  while (!s.stack.empty()) {
+    uint8_t* q = s.stack.back();
+    s.stack.pop_back();
+    for (std::ptrdiff_t o : around)
+      if (!q[o]) q[o] = 2, s.stack.push_back(q + o);
+  }
+  edges.create(h, w, CV_8U);
+  for (int y = 0; y < h; ++y) {
+    const uint8_t* m = s.map.data() + ms * (y + 1) + 1;
+    uint8_t* e = edges.ptr<uint8_t>(y);
+    for (int x = 0; x < w; ++x) e[x] = m[x] == 2 ? 255 : 0;
+  }
+}
+
+}  // namespace mt::mirror

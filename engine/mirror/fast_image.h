@@ -1,0 +1,35 @@
+#pragma once
+// Image kernels of the 2D pipeline written for its sizes and kept bit for bit
+// equal to OpenCV's (tests/engine/mirror/fast_image_test.cc compares them on
+// simulated frames and noise): OpenCV's general versions spend most of their
+// time on set-up and on per-pixel branches that these avoid. detector_bench
+// shows the stages they run in.
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace mt::mirror {
+
+// cv::resize(grey, out, grey.size() / 4, 0, 0, cv::INTER_AREA) of an 8-bit
+// grey image: the mean of each 4x4 block, rounded half to even as OpenCV's
+// cvRound does. Columns and rows past the last whole block are ignored.
+void AreaDownscale4(const cv::Mat& grey, cv::Mat& out);
+
+// Scratch of Canny16, kept by the caller between frames (no allocation once
+// the sizes settle).
+struct CannyScratch {
+  std::vector<int32_t> magnitude;  // three rows, one spare column each side
+  std::vector<uint8_t> map;        // 0 maybe an edge, 1 not, 2 an edge; one border all round
+  std::vector<uint8_t*> stack;     // edge pixels whose neighbours are still to be looked at
+};
+
+// cv::Canny(dx, dy, edges, low, high, l2) of 16-bit gradients (outside the
+// image the magnitude is 0): non-maximum suppression in four directions,
+// then hysteresis over the 8-neighbourhood. Four pixels at a time, and only
+// those above `low` individually.
+void Canny16(const cv::Mat& dx, const cv::Mat& dy, cv::Mat& edges, double low, double high, bool l2,
+             CannyScratch& scratch);
+
+}  // namespace mt::mirror

@@ -1,0 +1,113 @@
+#include "engine/mirror/fast_image.h"
+
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/sim/sim_source.h"
+
+namespace mt::mirror {
+namespace {
+
+// Grey frames of the simulated rig (all three cameras) and noise, smoothed
+// and not: the kernels must give OpenCV's result on every one.
+std::vector<cv::Mat> TestImages() {
+  std::vector<cv::Mat> out;
+  sim::SimSource src(sim::SimSourceOptions{});
+  for (int f = 0; f < 12; f += 3)
+    for (const auto& fr : src.Render(f).frames) {
+      cv::Mat g;
+      cv::cvtColor(fr.image, g, cv::COLOR_BGR2GRAY);
+      out.push_back(g);
+    }
+  cv::RNG rng(7);
+  for (int i = 0; i < 6; ++i) {
+    cv::Mat a(96 + 4 * i, 128 + 8 * i, CV_8U);
+    rng.fill(a, cv::RNG::UNIFORM, 0, 256);
+    if (i % 2) cv::GaussianBlur(a, a, cv::Size(5, 5), 1.3);
+    out.push_back(a);
+  }
+  return out;
+}
+
+int Differing(const cv::Mat& a, const cv::Mat& b) {
+  EXPECT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.type(), b.type());
+  return a.size() == b.size() && a.type() == b.type() ? cv::countNonZero(a != b) : -1;
+}
+
+TEST(AreaDownscale4, IsOpenCvsAreaResizeBitForBit) {
+  for (const cv::Mat& g : TestImages()) {
+    cv::Mat ours, theirs;
+    AreaDownscale4(g, ours);
+    cv::resize(g, theirs, cv::Size(g.cols / 4, g.rows / 4), 0, 0, cv::INTER_AREA);
+    EXPECT_EQ(Differing(ours, theirs), 0) << g.size();
+  }
+}
+
+TEST(AreaDownscale4, RoundsHalfToEven) {
+  // Blocks summing to 16 q + 8: OpenCV's cvRound goes to the even neighbour.
+  cv::Mat g(4, 8, CV_8U, cv::Scalar(2));
+  g(cv::Rect(0, 0, 4, 4)).setTo(2), g.at<uint8_t>(0, 0) = 10;  // 15 * 2 + 10 = 40 = 16 * 2 + 8: 2.5 -> 2
+  g(cv::Rect(4, 0, 4, 4)).setTo(3), g.at<uint8_t>(0, 4) = 11;  // 15 * 3 + 11 = 56 = 16 * 3 + 8: 3.5 -> 4
+  cv::Mat out;
+  AreaDownscale4(g, out);
+  EXPECT_EQ(out.at<uint8_t>(0, 0), 2);
+  EXPECT_EQ(out.at<uint8_t>(0, 1), 4);
+  cv::Mat theirs;
+  cv::resize(g, theirs, cv::Size(2, 1), 0, 0, cv::INTER_AREA);
+  EXPECT_EQ(Differing(out, theirs), 0);
+}
+
+TEST(Canny16, IsOpenCvsCannyBitForBit) {
+  CannyScratch scratch;
+  int images = 0;
+  for (const cv::Mat& g : TestImages()) {
+    for (bool isolated_view : {false, true}) {
+      // A view inside a larger image, its gradients with the border isolated
+      // (as the detector's window groups take them), and the whole image.
+      const cv::Mat im = isolated_view ? g(cv::Rect(11, 5, g.cols / 2, g.rows / 2)) : g;
+      const int border = isolated_view ? cv::BORDER_DEFAULT | cv::BORDER_ISOLATED : cv::BORDER_REPLICATE;
+      cv::Mat dx, dy;
+      cv::Sobel(im, dx, CV_16S, 1, 0, 3, 1, 0, border);
+      cv::Sobel(im, dy, CV_16S, 0, 1, 3, 1, 0, border);
+      for (bool l2 : {false, true}) {
+        for (auto [low, high] : {std::pair{20.0, 80.0}, std::pair{10.0, 28.0}, std::pair{60.0, 30.0}}) {
+          cv::Mat ours, theirs;
+          Canny16(dx, dy, ours, low, high, l2, scratch);
+          cv::Canny(dx, dy, theirs, low, high, l2);
+          EXPECT_EQ(Differing(ours, theirs), 0) << im.size() << " l2 " << l2 << " low " << low << " high " << high;
+          EXPECT_GT(cv::countNonZero(theirs), 0);  // the test compares edges, not two empty maps
+        }
+      }
+      if (!isolated_view) {  // Canny of the image itself: its own gradients, border replicated
+        cv::Mat ours, theirs;
+        Canny16(dx, dy, ours, 10, 28, true, scratch);
+        cv::Canny(im, theirs, 10, 28, 3, true);
+        EXPECT_EQ(Differing(ours, theirs), 0) << im.size();
+      }
+      ++images;
+    }
+  }
+  EXPECT_EQ(images, 36);
+}
+
+TEST(Canny16, WritesIntoAViewOfALargerBuffer) {
+  cv::Mat g(60, 80, CV_8U, cv::Scalar(40));
+  g(cv::Rect(30, 0, 50, 60)).setTo(200);
+  cv::Mat dx, dy;
+  cv::Sobel(g, dx, CV_16S, 1, 0);
+  cv::Sobel(g, dy, CV_16S, 0, 1);
+  cv::Mat buffer(100, 120, CV_8U, cv::Scalar(7));
+  cv::Mat view = buffer(cv::Rect(10, 20, 80, 60));
+  CannyScratch scratch;
+  Canny16(dx, dy, view, 20, 80, false, scratch);
+  EXPECT_EQ(view.data, buffer.ptr<uint8_t>(20) + 10);  // not reallocated
+  EXPECT_EQ(cv::countNonZero(view.col(29) | view.col(30)), 60);  // the step's edge, top to bottom
+  EXPECT_EQ(buffer.at<uint8_t>(0, 0), 7);  // nothing outside the view written
+  EXPECT_EQ(buffer.at<uint8_t>(80, 90), 7);
+}
+
+}  // namespace
+}  // namespace mt::mirror
