@@ -549,7 +549,7 @@ void GradientsAndCanny(const cv::Mat& grey, double low, double high, cv::Mat& dx
   // Isolated: grey may be a view of a larger buffer; what lies outside it is not this image.
   cv::Sobel(grey, dx, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
   cv::Sobel(grey, dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
-  Canny16(dx, dy, edges, low, high, false, scratch);  // cv::Canny(dx, dy, edges, low, high), twice as fast
+  Canny16(dx, dy, edges, low, high, false, scratch);  // cv::Canny(dx, dy, edges, low, high), 1.6x as fast
 }
 
 // The lines of a Canny map whose top-left pixel is `origin` (full
@@ -586,7 +586,7 @@ cv::Mat DownscaleGreyInto(const cv::Mat& image, int factor, cv::Mat& grey) {
   if (factor == 1) return grey.clone();
   cv::Mat small;
   if (factor == 4 && grey.cols % 4 == 0 && grey.rows % 4 == 0)
-    AreaDownscale4(grey, small);  // cv::resize's INTER_AREA bit for bit, four times as fast
+    AreaDownscale4(grey, small);  // cv::resize's INTER_AREA bit for bit, 3.4x as fast
   else
     cv::resize(grey, small, cv::Size(image.cols / factor, image.rows / factor), 0, 0, cv::INTER_AREA);
   return small;

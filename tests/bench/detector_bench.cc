@@ -4,6 +4,8 @@
 //               Canny only inside the windows around reflection pairs)
 //   Fullres   - the same pipeline with the low-resolution stages at full size
 //   OpenCvCannyHough - plain full-frame Canny + HoughLinesP
+//   AreaDownscale4 / CvResizeArea, Canny16 / CvCanny - the detector's own
+//               kernels beside the OpenCV calls they replace
 // Run: build/tests/detector_bench --benchmark_min_time=1
 #include <benchmark/benchmark.h>
 
@@ -11,6 +13,7 @@
 
 #include "engine/core/memory.h"
 #include "engine/mirror/detector.h"
+#include "engine/mirror/fast_image.h"
 #include "engine/sim/sim_source.h"
 
 namespace {
@@ -70,6 +73,65 @@ void BM_OpenCvCannyHough(benchmark::State& state) {
   state.counters["frames_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+// The kernels of engine/mirror/fast_image.h beside the OpenCV calls they
+// replace (and equal bit for bit), over the same frames' grey images.
+const std::vector<cv::Mat>& Greys() {
+  static const std::vector<cv::Mat> g = [] {
+    std::vector<cv::Mat> out;
+    for (const cv::Mat& im : Preloaded().images) {
+      cv::Mat grey;
+      cv::cvtColor(im, grey, cv::COLOR_BGR2GRAY);
+      out.push_back(grey);
+    }
+    return out;
+  }();
+  return g;
+}
+
+void BM_AreaDownscale4(benchmark::State& state) {
+  cv::Mat small;
+  size_t i = 0;
+  for (auto _ : state) {
+    mt::mirror::AreaDownscale4(Greys()[i], small);
+    benchmark::DoNotOptimize(small.data);
+    i = (i + 1) % Greys().size();
+  }
+}
+void BM_CvResizeArea(benchmark::State& state) {
+  cv::Mat small;
+  size_t i = 0;
+  for (auto _ : state) {
+    cv::resize(Greys()[i], small, Greys()[i].size() / 4, 0, 0, cv::INTER_AREA);
+    benchmark::DoNotOptimize(small.data);
+    i = (i + 1) % Greys().size();
+  }
+}
+
+// Canny of the whole frame's gradients (the detector runs it on window groups).
+void RunCanny(benchmark::State& state, bool ours) {
+  std::vector<std::pair<cv::Mat, cv::Mat>> gradients;
+  for (const cv::Mat& g : Greys()) {
+    cv::Mat dx, dy;
+    cv::Sobel(g, dx, CV_16S, 1, 0);
+    cv::Sobel(g, dy, CV_16S, 0, 1);
+    gradients.emplace_back(dx, dy);
+  }
+  mt::mirror::CannyScratch scratch;
+  cv::Mat edges;
+  size_t i = 0;
+  for (auto _ : state) {
+    const auto& [dx, dy] = gradients[i];
+    if (ours)
+      mt::mirror::Canny16(dx, dy, edges, 20, 80, false, scratch);
+    else
+      cv::Canny(dx, dy, edges, 20, 80);
+    benchmark::DoNotOptimize(edges.data);
+    i = (i + 1) % gradients.size();
+  }
+}
+void BM_Canny16(benchmark::State& state) { RunCanny(state, true); }
+void BM_CvCanny(benchmark::State& state) { RunCanny(state, false); }
+
 BENCHMARK(BM_Multires)->Unit(benchmark::kMillisecond)->ComputeStatistics("median", [](const std::vector<double>& v) {
   std::vector<double> s = v;
   std::nth_element(s.begin(), s.begin() + static_cast<long>(s.size() / 2), s.end());
@@ -77,6 +139,10 @@ BENCHMARK(BM_Multires)->Unit(benchmark::kMillisecond)->ComputeStatistics("median
 });
 BENCHMARK(BM_Fullres)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvCannyHough)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AreaDownscale4)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CvResizeArea)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Canny16)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CvCanny)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
