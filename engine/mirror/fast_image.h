@@ -1,9 +1,8 @@
 #pragma once
-// Image kernels of the 2D pipeline written for its sizes and kept bit for bit
-// equal to OpenCV's (tests/engine/mirror/fast_image_test.cc compares them on
-// simulated frames and noise): OpenCV's general versions spend most of their
-// time on set-up and on per-pixel branches that these avoid. detector_bench
-// shows the stages they run in.
+// Image kernels of the 2D pipeline, kept bit for bit equal to the OpenCV
+// calls they replace (tests/engine/mirror/fast_image_test.cc compares them on
+// simulated frames and noise) and faster on this pipeline's images:
+// detector_bench times each beside its OpenCV call, and the stages they run in.
 
 #include <cstdint>
 #include <vector>
