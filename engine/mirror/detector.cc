@@ -238,8 +238,27 @@ void MergeSameColourParts(const cv::Mat& window, cv::Mat& mask, const cv::Rect& 
   // The tries start next to the area (within two pixels of it), in raster
   // order; nothing lies next to it outside its box grown by two.
   const cv::Rect near_box = cv::Rect(box.x - 2, box.y - 2, box.width + 4, box.height + 4) & cv::Rect(0, 0, roi.width, roi.height);
-  cv::Mat near;
-  cv::dilate(inside(near_box) == 255, near, cv::Mat(), cv::Point(-1, -1), 2);
+  // near: within two pixels (a 5x5 square) of the area, as cv::dilate of
+  // (inside == 255) by 3x3 twice gives it; the area lies inside near_box.
+  const int nw = near_box.width, nh = near_box.height;
+  thread_local std::vector<uint8_t> across, near_buffer;  // the 5-wide row maximum, then the 5x5 one
+  across.assign(static_cast<size_t>(nw * nh), 0);
+  near_buffer.assign(static_cast<size_t>(nw * nh), 0);
+  for (int yn = 0; yn < nh; ++yn) {
+    const uint8_t* in = inside.ptr<uint8_t>(yn + near_box.y) + near_box.x;
+    uint8_t* a = across.data() + yn * nw;
+    for (int xn = 0; xn < nw; ++xn)
+      if (in[xn] == 255)
+        for (int k = std::max(0, xn - 2); k <= std::min(nw - 1, xn + 2); ++k) a[k] = 1;
+  }
+  for (int yn = 0; yn < nh; ++yn) {
+    uint8_t* n = near_buffer.data() + yn * nw;
+    for (int k = std::max(0, yn - 2); k <= std::min(nh - 1, yn + 2); ++k) {
+      const uint8_t* a = across.data() + k * nw;
+      for (int xn = 0; xn < nw; ++xn) n[xn] |= a[xn];
+    }
+  }
+  const cv::Mat near(nh, nw, CV_8U, near_buffer.data());
   // Each try is one flood fill, relabelled from the list of what it filled.
   int merged = 0, tries = 0;
   // at most 64 tries (a bound on the time); a part under 4 pixels is a
@@ -374,7 +393,10 @@ std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, cons
     if (why) *why = o;
     return std::nullopt;
   };
-  cv::Mat mask(roi.height + 2, roi.width + 2, CV_8U, cv::Scalar(1));
+  // In a buffer kept between calls (a window's mask is a few kilobytes, one per window and frame).
+  thread_local std::vector<uint8_t> mask_buffer;
+  mask_buffer.assign(static_cast<size_t>((roi.height + 2) * (roi.width + 2)), 1);
+  cv::Mat mask(roi.height + 2, roi.width + 2, CV_8U, mask_buffer.data());
   for (int y = 0; y < roi.height; ++y) {
     const double gy = y + roi.y;
     const int a = std::max(0, cvCeil(left.X(gy) + 1) - roi.x), b = std::min(roi.width - 1, cvFloor(right.X(gy) - 1) - roi.x);
@@ -544,11 +566,10 @@ namespace {
 // Sobel gradients and Canny of an 8-bit grey image (outputs of the right
 // size are written in place).
 void GradientsAndCanny(const cv::Mat& grey, double low, double high, cv::Mat& dx, cv::Mat& dy, cv::Mat& edges,
-                       CannyScratch& scratch) {
+                       CannyScratch& scratch, std::vector<int16_t>& sobel_rows) {
   CV_Assert(grey.type() == CV_8U);
   // Isolated: grey may be a view of a larger buffer; what lies outside it is not this image.
-  cv::Sobel(grey, dx, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
-  cv::Sobel(grey, dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
+  Sobel3x3(grey, dx, dy, sobel_rows);  // cv::Sobel dx and dy, BORDER_DEFAULT | BORDER_ISOLATED, in one pass
   Canny16(dx, dy, edges, low, high, false, scratch);  // cv::Canny(dx, dy, edges, low, high), 1.6x as fast
 }
 
@@ -1047,7 +1068,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
   for (const cv::Rect& g : groups) {
     cv::Mat g_dx = b.box_dx(g), g_dy = b.box_dy(g), g_edges = b.box_edges(g), g_skin = b.box_skin(g);
     // The frame's grey is already in b.grey (the downscale made it).
-    GradientsAndCanny(b.grey(g), canny_low, canny_high, g_dx, g_dy, g_edges, b.canny);
+    GradientsAndCanny(b.grey(g), canny_low, canny_high, g_dx, g_dy, g_edges, b.canny, b.sobel_rows);
     if (skin) SkinMask(image(g), options_, g_skin);
     for (const EdgeLine& l : CannyLines(g_edges, g_dx, g.tl(), lo, jo, geometry, options_.max_slope_deg)) {
       st.high_lines.push_back(l);
@@ -1083,7 +1104,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
         grey = window;
       // Not into the box's buffers: other windows share them.
       dx = cv::Mat(), dy = cv::Mat(), edges = cv::Mat(), window_skin = cv::Mat();
-      GradientsAndCanny(grey, canny_low, canny_high, dx, dy, edges, b.canny);
+      GradientsAndCanny(grey, canny_low, canny_high, dx, dy, edges, b.canny, b.sobel_rows);
       if (skin) SkinMask(window, options_, window_skin);
       for (const EdgeLine& l : CannyLines(edges, dx, roi.tl(), lo, jo, geometry, options_.max_slope_deg))
         if (l.y1 - l.y0 >= lo.min_rows) own_lines.push_back(l), own_angles.push_back(l.AngleDeg());

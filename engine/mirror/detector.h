@@ -222,6 +222,7 @@ class CameraDetector {
     cv::Mat grey, box_dx, box_dy, box_edges, box_skin;  // grey: the whole frame's; box_*: written in each window group's box
     cv::Mat low_dx, low_dy;                               // the low-resolution image's gradients (its Canny curves)
     CannyScratch canny;
+    std::vector<int16_t> sobel_rows;                      // Sobel3x3's scratch
   } buffers_;
   DetectorStages stages_;
 };

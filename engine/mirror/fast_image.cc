@@ -30,6 +30,61 @@ void AreaDownscale4(const cv::Mat& grey, cv::Mat& out) {
   }
 }
 
+void Sobel3x3(const cv::Mat& grey, cv::Mat& dx, cv::Mat& dy, std::vector<int16_t>& rows) {
+  CV_Assert(grey.type() == CV_8U);
+  const int w = grey.cols, h = grey.rows;
+  dx.create(grey.size(), CV_16S);
+  dy.create(grey.size(), CV_16S);
+  if (w == 0 || h == 0) return;
+  // Per row the vertical pass: smooth = up + 2 mid + down (for dx) and
+  // diff = down - up (for dy), one reflected column each side.
+  rows.resize(static_cast<size_t>(2 * (w + 2)));
+  int16_t* smooth = rows.data() + 1;
+  int16_t* diff = smooth + w + 2;
+  // Reflect 101 (a single row or column reflects onto itself).
+  const int left = w > 1 ? 1 : 0, right = w > 1 ? w - 2 : 0;
+  for (int y = 0; y < h; ++y) {
+    const int yu = h == 1 ? 0 : y == 0 ? 1 : y - 1;
+    const int yd = h == 1 ? 0 : y == h - 1 ? h - 2 : y + 1;
+    const uint8_t* u = grey.ptr<uint8_t>(yu);
+    const uint8_t* m = grey.ptr<uint8_t>(y);
+    const uint8_t* d = grey.ptr<uint8_t>(yd);
+    int x = 0;
+#if CV_SIMD128
+    for (; x + 16 <= w; x += 16) {
+      cv::v_uint16x8 u0, u1, m0, m1, d0, d1;
+      cv::v_expand(cv::v_load(u + x), u0, u1);
+      cv::v_expand(cv::v_load(m + x), m0, m1);
+      cv::v_expand(cv::v_load(d + x), d0, d1);
+      cv::v_store(smooth + x, cv::v_reinterpret_as_s16(u0 + (m0 << 1) + d0));
+      cv::v_store(smooth + x + 8, cv::v_reinterpret_as_s16(u1 + (m1 << 1) + d1));
+      cv::v_store(diff + x, cv::v_reinterpret_as_s16(d0) - cv::v_reinterpret_as_s16(u0));
+      cv::v_store(diff + x + 8, cv::v_reinterpret_as_s16(d1) - cv::v_reinterpret_as_s16(u1));
+    }
+#endif
+    for (; x < w; ++x) {
+      smooth[x] = static_cast<int16_t>(u[x] + 2 * m[x] + d[x]);
+      diff[x] = static_cast<int16_t>(d[x] - u[x]);
+    }
+    smooth[-1] = smooth[left], smooth[w] = smooth[right];
+    diff[-1] = diff[left], diff[w] = diff[right];
+    // The horizontal pass: dx = smooth' (-1 0 1), dy = diff smoothed (1 2 1).
+    int16_t* ox = dx.ptr<int16_t>(y);
+    int16_t* oy = dy.ptr<int16_t>(y);
+    x = 0;
+#if CV_SIMD128
+    for (; x + 8 <= w; x += 8) {
+      cv::v_store(ox + x, cv::v_load(smooth + x + 1) - cv::v_load(smooth + x - 1));
+      cv::v_store(oy + x, cv::v_load(diff + x - 1) + (cv::v_load(diff + x) << 1) + cv::v_load(diff + x + 1));
+    }
+#endif
+    for (; x < w; ++x) {
+      ox[x] = static_cast<int16_t>(smooth[x + 1] - smooth[x - 1]);
+      oy[x] = static_cast<int16_t>(diff[x - 1] + 2 * diff[x] + diff[x + 1]);
+    }
+  }
+}
+
 void Canny16(const cv::Mat& dx, const cv::Mat& dy, cv::Mat& edges, double low_t, double high_t, bool l2,
              CannyScratch& s) {
   CV_Assert(dx.type() == CV_16S && dy.type() == CV_16S && dx.size() == dy.size());

@@ -60,6 +60,46 @@ TEST(AreaDownscale4, RoundsHalfToEven) {
   EXPECT_EQ(Differing(out, theirs), 0);
 }
 
+TEST(Sobel3x3, IsOpenCvsIsolatedSobelBitForBit) {
+  std::vector<int16_t> rows;
+  int compared = 0;
+  std::vector<cv::Mat> images = TestImages();
+  // Odd sizes (SIMD tails), single rows and columns, one pixel.
+  cv::RNG rng(3);
+  for (cv::Size sz : {cv::Size(1, 1), cv::Size(1, 9), cv::Size(9, 1), cv::Size(2, 2), cv::Size(17, 3), cv::Size(31, 23)}) {
+    cv::Mat a(sz, CV_8U);
+    rng.fill(a, cv::RNG::UNIFORM, 0, 256);
+    images.push_back(a);
+  }
+  for (const cv::Mat& g : images) {
+    // The whole image, and a view whose surroundings must not be used.
+    for (bool view : {false, true}) {
+      const cv::Mat im = view && g.cols > 20 ? g(cv::Rect(11, 5, g.cols / 2, g.rows / 2)) : g;
+      cv::Mat dx, dy, their_dx, their_dy;
+      Sobel3x3(im, dx, dy, rows);
+      cv::Sobel(im, their_dx, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
+      cv::Sobel(im, their_dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
+      EXPECT_EQ(Differing(dx, their_dx), 0) << im.size() << " view " << view;
+      EXPECT_EQ(Differing(dy, their_dy), 0) << im.size() << " view " << view;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 48);
+  // Into views of larger buffers (the detector's window groups), nothing else written.
+  cv::Mat g = images[0](cv::Rect(100, 80, 64, 48));
+  cv::Mat bx(100, 120, CV_16S, cv::Scalar(7)), by(100, 120, CV_16S, cv::Scalar(7));
+  cv::Mat vx = bx(cv::Rect(10, 20, 64, 48)), vy = by(cv::Rect(10, 20, 64, 48)), their_dx, their_dy;
+  Sobel3x3(g, vx, vy, rows);
+  cv::Sobel(g, their_dx, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
+  cv::Sobel(g, their_dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
+  EXPECT_EQ(vx.data, bx.ptr<uint8_t>(20) + 10 * sizeof(int16_t));
+  EXPECT_EQ(Differing(vx, their_dx), 0);
+  EXPECT_EQ(Differing(vy, their_dy), 0);
+  EXPECT_GT(cv::countNonZero(their_dx), 0);
+  EXPECT_EQ(cv::countNonZero(bx != 7) - cv::countNonZero(vx != 7), 0);
+  EXPECT_EQ(cv::countNonZero(by != 7) - cv::countNonZero(vy != 7), 0);
+}
+
 TEST(Canny16, IsOpenCvsCannyBitForBit) {
   CannyScratch scratch;
   int images = 0;
