@@ -241,15 +241,16 @@ void MergeSameColourParts(const cv::Mat& window, cv::Mat& mask, const cv::Rect& 
   // near: within two pixels (a 5x5 square) of the area, as cv::dilate of
   // (inside == 255) by 3x3 twice gives it; the area lies inside near_box.
   const int nw = near_box.width, nh = near_box.height;
-  thread_local std::vector<uint8_t> across, near_buffer;  // the 5-wide row maximum, then the 5x5 one
-  across.assign(static_cast<size_t>(nw * nh), 0);
+  thread_local std::vector<uint8_t> row, across, near_buffer;  // one row's area (2 spare each side), the 5-wide maximum, the 5x5 one
+  row.assign(static_cast<size_t>(nw + 4), 0);
+  across.resize(static_cast<size_t>(nw * nh));
   near_buffer.assign(static_cast<size_t>(nw * nh), 0);
   for (int yn = 0; yn < nh; ++yn) {
     const uint8_t* in = inside.ptr<uint8_t>(yn + near_box.y) + near_box.x;
+    uint8_t* r = row.data() + 2;
+    for (int xn = 0; xn < nw; ++xn) r[xn] = in[xn] == 255;
     uint8_t* a = across.data() + yn * nw;
-    for (int xn = 0; xn < nw; ++xn)
-      if (in[xn] == 255)
-        for (int k = std::max(0, xn - 2); k <= std::min(nw - 1, xn + 2); ++k) a[k] = 1;
+    for (int xn = 0; xn < nw; ++xn) a[xn] = r[xn - 2] | r[xn - 1] | r[xn] | r[xn + 1] | r[xn + 2];
   }
   for (int yn = 0; yn < nh; ++yn) {
     uint8_t* n = near_buffer.data() + yn * nw;

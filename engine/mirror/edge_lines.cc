@@ -28,11 +28,25 @@ void EdgeLine::Refit() {
 std::vector<EdgeChain> GrowVerticalRegions(const cv::Mat& sign, const cv::Mat& strength, int min_rows) {
   CV_Assert(sign.type() == CV_8S && strength.type() == CV_16S && sign.size() == strength.size());
   const int w = sign.cols, h = sign.rows;
-  std::vector<EdgeChain> chains;
-  // prev[x]: chain whose last pixel is (x, y-1); cur[x] likewise for row y.
-  std::vector<int> prev(w + 2, -1), cur(w + 2, -1);
-  std::vector<int> extended_row;  // per chain: last row it was extended in
-  std::vector<EdgeChain> out;
+  // A chain while it grows: one pixel a row from y0; its last four columns
+  // (for its direction) in a ring, the newest at (n - 1) & 3. The pixels go
+  // into one pool in row order; only the chains long enough to be kept
+  // become EdgeChains (most of a Canny map's chains are short).
+  struct Growing {
+    int sign, y0, n, extended_row;
+    int last[4];
+  };
+  struct Pixel {
+    int chain, x, strength;
+  };
+  // Scratch kept between calls.
+  thread_local std::vector<Growing> chains;
+  thread_local std::vector<Pixel> pool;
+  thread_local std::vector<int> prev, cur;  // prev[x + 1]: chain whose last pixel is (x, y-1); cur likewise for row y
+  chains.clear();
+  pool.clear();
+  prev.assign(w + 2, -1);
+  cur.assign(w + 2, -1);
   for (int y = 0; y < h; ++y) {
     const int8_t* s = sign.ptr<int8_t>(y);
     const int16_t* g = strength.ptr<int16_t>(y);
@@ -60,29 +74,47 @@ std::vector<EdgeChain> GrowVerticalRegions(const cv::Mat& sign, const cv::Mat& s
         double best = 1.6;
         for (int dx = -1; dx <= 1; ++dx) {
           int c = prev[px + dx + 1];
-          if (c < 0 || chains[c].sign != s[px] || extended_row[c] == y) continue;
-          const EdgeChain& ch = chains[c];
-          int n = static_cast<int>(ch.xs.size());
-          double slope = n >= 4 ? (ch.xs[n - 1] - ch.xs[n - 4]) / 3.0 : 0.0;
-          double miss = std::abs(px - (ch.xs[n - 1] + slope));
+          if (c < 0 || chains[c].sign != s[px] || chains[c].extended_row == y) continue;
+          const Growing& ch = chains[c];
+          const int newest = ch.last[(ch.n - 1) & 3];
+          double slope = ch.n >= 4 ? (newest - ch.last[ch.n & 3]) / 3.0 : 0.0;  // xs[n-1] - xs[n-4]
+          double miss = std::abs(px - (newest + slope));
           if (miss < best) best = miss, chosen = c;
         }
         if (chosen < 0) {
           chosen = static_cast<int>(chains.size());
-          chains.push_back(EdgeChain{s[px], y, {}, {}});
-          extended_row.push_back(-1);
+          chains.push_back(Growing{s[px], y, 0, -1, {0, 0, 0, 0}});
         }
-        chains[chosen].xs.push_back(px);
-        chains[chosen].strengths.push_back(std::abs(g[px]));
-        extended_row[chosen] = y;
+        Growing& ch = chains[chosen];
+        ch.last[ch.n & 3] = px;
+        ++ch.n;
+        ch.extended_row = y;
+        pool.push_back({chosen, px, std::abs(g[px])});
         cur[px + 1] = chosen;
       }
       x = run_end;
     }
     std::swap(prev, cur);
   }
-  for (auto& c : chains)
-    if (static_cast<int>(c.xs.size()) >= min_rows) out.push_back(std::move(c));
+  // The long chains, in the order they started, their pixels row by row.
+  std::vector<EdgeChain> out;
+  thread_local std::vector<int> index;  // chain -> its place in out, -1: too short
+  index.assign(chains.size(), -1);
+  for (size_t c = 0; c < chains.size(); ++c) {
+    if (chains[c].n < min_rows) continue;
+    index[c] = static_cast<int>(out.size());
+    EdgeChain& e = out.emplace_back();
+    e.sign = chains[c].sign;
+    e.y0 = chains[c].y0;
+    e.xs.reserve(static_cast<size_t>(chains[c].n));
+    e.strengths.reserve(static_cast<size_t>(chains[c].n));
+  }
+  for (const Pixel& p : pool) {
+    const int k = index[p.chain];
+    if (k < 0) continue;
+    out[k].xs.push_back(p.x);
+    out[k].strengths.push_back(p.strength);
+  }
   return out;
 }
 
