@@ -107,6 +107,31 @@ void BM_CvResizeArea(benchmark::State& state) {
   }
 }
 
+// Both Sobel gradients of a whole frame (the detector takes them over window
+// groups), border isolated as there.
+void BM_Sobel3x3(benchmark::State& state) {
+  cv::Mat dx, dy;
+  std::vector<int16_t> rows;
+  size_t i = 0;
+  for (auto _ : state) {
+    mt::mirror::Sobel3x3(Greys()[i], dx, dy, rows);
+    benchmark::DoNotOptimize(dx.data);
+    benchmark::DoNotOptimize(dy.data);
+    i = (i + 1) % Greys().size();
+  }
+}
+void BM_CvSobel(benchmark::State& state) {
+  cv::Mat dx, dy;
+  size_t i = 0;
+  for (auto _ : state) {
+    cv::Sobel(Greys()[i], dx, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
+    cv::Sobel(Greys()[i], dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
+    benchmark::DoNotOptimize(dx.data);
+    benchmark::DoNotOptimize(dy.data);
+    i = (i + 1) % Greys().size();
+  }
+}
+
 // Canny of the whole frame's gradients (the detector runs it on window groups).
 void RunCanny(benchmark::State& state, bool ours) {
   std::vector<std::pair<cv::Mat, cv::Mat>> gradients;
@@ -141,6 +166,8 @@ BENCHMARK(BM_Fullres)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvCannyHough)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AreaDownscale4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CvResizeArea)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Sobel3x3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CvSobel)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Canny16)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CvCanny)->Unit(benchmark::kMicrosecond);
 
