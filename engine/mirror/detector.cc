@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
@@ -252,12 +253,16 @@ void MergeSameColourParts(const cv::Mat& window, cv::Mat& mask, const cv::Rect& 
     uint8_t* a = across.data() + yn * nw;
     for (int xn = 0; xn < nw; ++xn) a[xn] = r[xn - 2] | r[xn - 1] | r[xn] | r[xn + 1] | r[xn + 2];
   }
+  // ... and free: the tries start only there. (A try only ever labels free
+  // pixels, so a pixel not free now never becomes free.)
   for (int yn = 0; yn < nh; ++yn) {
     uint8_t* n = near_buffer.data() + yn * nw;
     for (int k = std::max(0, yn - 2); k <= std::min(nh - 1, yn + 2); ++k) {
       const uint8_t* a = across.data() + k * nw;
       for (int xn = 0; xn < nw; ++xn) n[xn] |= a[xn];
     }
+    const uint8_t* in = inside.ptr<uint8_t>(yn + near_box.y) + near_box.x;
+    for (int xn = 0; xn < nw; ++xn) n[xn] &= in[xn] == 0;
   }
   const cv::Mat near(nh, nw, CV_8U, near_buffer.data());
   // Each try is one flood fill, relabelled from the list of what it filled.
@@ -271,7 +276,13 @@ void MergeSameColourParts(const cv::Mat& window, cv::Mat& mask, const cv::Rect& 
     const uint8_t* n = near.ptr<uint8_t>(yn);
     const uint8_t* in = inside.ptr<uint8_t>(y) + near_box.x;
     for (int xn = 0; xn < near.cols; ++xn) {
-      if (!n[xn] || in[xn]) continue;
+      if (!n[xn]) {
+        // Most of the box is the area itself: skip eight non-candidates at a time.
+        uint64_t eight;
+        while (xn + 9 <= near.cols && (std::memcpy(&eight, n + xn + 1, 8), eight == 0)) xn += 8;
+        continue;
+      }
+      if (in[xn]) continue;  // an earlier try took it
       const Flood part = FloodFill4(window, mask, cv::Point(xn + near_box.x, y), step, 128, filled);
       ++tries;
       bool same = part.area >= kMinArea && part.box.y + part.box.height < roi.height - 1;
@@ -337,7 +348,9 @@ bool CutAtWaist(cv::Mat& mask, const cv::Rect& roi, int from_row, double width_p
   std::vector<int> widths(roi.height, 0);
   for (int y = box.y; y < box.y + box.height; ++y) {
     const uint8_t* m = inside.ptr<uint8_t>(y);
-    for (int x = box.x; x < box.x + box.width; ++x) widths[y] += m[x] == 255;
+    int w = 0;
+    for (int x = box.x; x < box.x + box.width; ++x) w += m[x] == 255;
+    widths[y] = w;
   }
   const int from = std::max(box.y, from_row), to = box.y + box.height - 1;
   const int reach = std::max(3, cvRound(width_px));
