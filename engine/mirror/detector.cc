@@ -1005,8 +1005,7 @@ void CameraDetector::LowResLines() {
   // cv::Canny(st.low_grey, low_canny, low, high, 3, true), which takes its
   // Sobel gradients with the border replicated.
   cv::Mat low_canny;
-  cv::Sobel(st.low_grey, buffers_.low_dx, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE);
-  cv::Sobel(st.low_grey, buffers_.low_dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_REPLICATE);
+  Sobel3x3(st.low_grey, buffers_.low_dx, buffers_.low_dy, buffers_.sobel_rows, true);  // cv::Sobel, BORDER_REPLICATE
   Canny16(buffers_.low_dx, buffers_.low_dy, low_canny, options_.canny_low_grey * kSobelPerGrey * 0.5,
           options_.canny_high_grey * kSobelPerGrey * 0.5, true, buffers_.canny);
   low_canny &= st.interest;

@@ -30,7 +30,7 @@ void AreaDownscale4(const cv::Mat& grey, cv::Mat& out) {
   }
 }
 
-void Sobel3x3(const cv::Mat& grey, cv::Mat& dx, cv::Mat& dy, std::vector<int16_t>& rows) {
+void Sobel3x3(const cv::Mat& grey, cv::Mat& dx, cv::Mat& dy, std::vector<int16_t>& rows, bool replicate) {
   CV_Assert(grey.type() == CV_8U);
   const int w = grey.cols, h = grey.rows;
   dx.create(grey.size(), CV_16S);
@@ -41,11 +41,13 @@ void Sobel3x3(const cv::Mat& grey, cv::Mat& dx, cv::Mat& dy, std::vector<int16_t
   rows.resize(static_cast<size_t>(2 * (w + 2)));
   int16_t* smooth = rows.data() + 1;
   int16_t* diff = smooth + w + 2;
-  // Reflect 101 (a single row or column reflects onto itself).
-  const int left = w > 1 ? 1 : 0, right = w > 1 ? w - 2 : 0;
+  // Reflect 101 (a single row or column reflects onto itself), or replicate.
+  const bool reflect = !replicate;
+  const int left = reflect && w > 1 ? 1 : 0, right = reflect && w > 1 ? w - 2 : w - 1;
+  const int top = reflect && h > 1 ? 1 : 0, bottom = reflect && h > 1 ? h - 2 : h - 1;
   for (int y = 0; y < h; ++y) {
-    const int yu = h == 1 ? 0 : y == 0 ? 1 : y - 1;
-    const int yd = h == 1 ? 0 : y == h - 1 ? h - 2 : y + 1;
+    const int yu = y == 0 ? top : y - 1;
+    const int yd = y == h - 1 ? bottom : y + 1;
     const uint8_t* u = grey.ptr<uint8_t>(yu);
     const uint8_t* m = grey.ptr<uint8_t>(y);
     const uint8_t* d = grey.ptr<uint8_t>(yd);

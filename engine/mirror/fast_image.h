@@ -17,11 +17,12 @@ namespace mt::mirror {
 void AreaDownscale4(const cv::Mat& grey, cv::Mat& out);
 
 // cv::Sobel(grey, dx, CV_16S, 1, 0, 3) and cv::Sobel(grey, dy, CV_16S, 0, 1,
-// 3) of an 8-bit grey image in one pass, the border reflected (101) at the
-// image's own edges (BORDER_ISOLATED: for a view, what lies outside it is not
-// used). The sums are exact in 16 bits, so the result is OpenCV's bit for bit.
-// `rows` is scratch (two padded rows), kept by the caller between calls.
-void Sobel3x3(const cv::Mat& grey, cv::Mat& dx, cv::Mat& dy, std::vector<int16_t>& rows);
+// 3) of an 8-bit grey image in one pass, the border reflected (101; with
+// `replicate`, BORDER_REPLICATE) at the image's own edges (BORDER_ISOLATED:
+// for a view, what lies outside it is not used). The sums are exact in 16
+// bits, so the result is OpenCV's bit for bit. `rows` is scratch (two padded
+// rows), kept by the caller between calls.
+void Sobel3x3(const cv::Mat& grey, cv::Mat& dx, cv::Mat& dy, std::vector<int16_t>& rows, bool replicate = false);
 
 // Scratch of Canny16, kept by the caller between frames (no allocation once
 // the sizes settle).

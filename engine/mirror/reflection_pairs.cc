@@ -8,26 +8,33 @@ namespace mt::mirror {
 std::vector<ReflectionPair> PairReflections(const std::vector<EdgeLine>& lines, const MirrorGeometry* geometry,
                                             const LineFrame& frame, const PairOptions& o) {
   const int n = static_cast<int>(lines.size());
-  std::vector<double> mirror_deg(n, 0.0);
-  if (geometry)
-    for (int i = 0; i < n; ++i) mirror_deg[i] = geometry->MirrorDirectionDegFast(frame.ToFull(lines[i].Bottom()));
+  // Per line, once (not per pair): its angle, its ends in full resolution
+  // and the mirror direction at its lower end.
+  std::vector<double> mirror_deg(n, 0.0), angle_deg(n);
+  std::vector<cv::Point2d> bottom(n), top(n);
+  for (int i = 0; i < n; ++i) {
+    angle_deg[i] = lines[i].AngleDeg();
+    bottom[i] = frame.ToFull(lines[i].Bottom());
+    top[i] = frame.ToFull(lines[i].Top());
+    if (geometry) mirror_deg[i] = geometry->MirrorDirectionDegFast(bottom[i]);
+  }
   std::vector<ReflectionPair> candidates;
   for (int i = 0; i < n; ++i) {
     const EdgeLine& f = lines[i];
+    const double tan_md = std::tan(mirror_deg[i] * CV_PI / 180.0);
     for (int j = 0; j < n; ++j) {
       if (i == j) continue;
       const EdgeLine& r = lines[j];
       if (f.open_bottom || r.open_top) continue;
-      cv::Point2d fe = frame.ToFull(f.Bottom()), re = frame.ToFull(r.Top());
+      const cv::Point2d fe = bottom[i], re = top[j];
       double gap = re.y - fe.y;
       // A touching finger's edge may run a little past its reflection's start.
       if (gap < -2 * frame.scale || gap > o.max_gap_px) continue;
       double md = mirror_deg[i];
-      double angle_error = std::abs((f.AngleDeg() - md) + (r.AngleDeg() - md));
+      double angle_error = std::abs((angle_deg[i] - md) + (angle_deg[j] - md));
       if (angle_error > o.angle_deg) continue;
       // Across the mirror line: compare at the middle row, each line extended.
       double mid = 0.5 * (f.y1 + r.y0);
-      double tan_md = std::tan(md * CV_PI / 180.0);
       double dx = std::abs((f.X(mid) - r.X(mid)) * frame.scale);
       double dx_ends = std::abs((re.x - fe.x) - tan_md * gap);
       dx = std::min(dx, dx_ends);

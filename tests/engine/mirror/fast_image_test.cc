@@ -60,7 +60,7 @@ TEST(AreaDownscale4, RoundsHalfToEven) {
   EXPECT_EQ(Differing(out, theirs), 0);
 }
 
-TEST(Sobel3x3, IsOpenCvsIsolatedSobelBitForBit) {
+TEST(Sobel3x3, IsOpenCvsIsolatedSobelBitForBitReflectedOrReplicated) {
   std::vector<int16_t> rows;
   int compared = 0;
   std::vector<cv::Mat> images = TestImages();
@@ -81,6 +81,12 @@ TEST(Sobel3x3, IsOpenCvsIsolatedSobelBitForBit) {
       cv::Sobel(im, their_dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_DEFAULT | cv::BORDER_ISOLATED);
       EXPECT_EQ(Differing(dx, their_dx), 0) << im.size() << " view " << view;
       EXPECT_EQ(Differing(dy, their_dy), 0) << im.size() << " view " << view;
+      // The border replicated (as cv::Canny of an image takes its gradients).
+      Sobel3x3(im, dx, dy, rows, true);
+      cv::Sobel(im, their_dx, CV_16S, 1, 0, 3, 1, 0, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
+      cv::Sobel(im, their_dy, CV_16S, 0, 1, 3, 1, 0, cv::BORDER_REPLICATE | cv::BORDER_ISOLATED);
+      EXPECT_EQ(Differing(dx, their_dx), 0) << im.size() << " view " << view << " replicated";
+      EXPECT_EQ(Differing(dy, their_dy), 0) << im.size() << " view " << view << " replicated";
       ++compared;
     }
   }
