@@ -60,12 +60,14 @@ void VerticalEdges(const cv::Mat& gx, const cv::Mat& mask, double threshold, cv:
   sign.setTo(0);
   strength = cv::abs(gx);
   const int w = gx.cols;
+  // g < threshold for an integer g is g < ceil(threshold): compared in integers.
+  const int at_least = static_cast<int>(std::clamp(std::ceil(threshold), -1.0, 65536.0));
   for (int y = 0; y < gx.rows; ++y) {
     const int16_t* g = strength.ptr<int16_t>(y);
     const uint8_t* m = mask.empty() ? nullptr : mask.ptr<uint8_t>(y);
     int8_t* out = sign.ptr<int8_t>(y);
     for (int x = 1; x + 1 < w; ++x) {
-      if (g[x] < threshold || (m && !m[x])) continue;
+      if (g[x] < at_least || (m && !m[x])) continue;
       if (g[x] < g[x - 1] || g[x] <= g[x + 1]) continue;
       out[x] = 1;
     }
@@ -740,14 +742,27 @@ void CameraDetector::Interest(State& state) {
   double mean_now = cv::mean(grey)[0];
   double gain_bg = std::clamp(mean_now / std::max(1.0, cv::mean(state.background)[0]), 0.5, 2.0);
   double gain_prev = std::clamp(mean_now / std::max(1.0, cv::mean(state.previous)[0]), 0.5, 2.0);
-  cv::Mat grey_f, diff_bg, diff_prev, prev_f;
-  grey.convertTo(grey_f, CV_32F);
-  cv::absdiff(grey_f, state.background * gain_bg, diff_bg);
-  st.change = diff_bg;
-  state.previous.convertTo(prev_f, CV_32F, gain_prev);
-  cv::absdiff(grey_f, prev_f, diff_prev);
-  cv::Mat moving = diff_prev > options_.frame_diff_grey;
-  cv::Mat interest = (diff_bg > options_.background_diff_grey) | moving;
+  // One pass, in the float arithmetic of the OpenCV expressions it stands
+  // for (convertTo scales by a float factor; compare takes a float
+  // threshold): change = |grey - gain_bg bg|, moving = |grey - gain_prev
+  // previous| > frame_diff, interest = change > background_diff or moving.
+  const float g_bg = static_cast<float>(gain_bg), g_prev = static_cast<float>(gain_prev);
+  const float t_bg = static_cast<float>(options_.background_diff_grey), t_prev = static_cast<float>(options_.frame_diff_grey);
+  st.change.create(grey.size(), CV_32F);
+  cv::Mat interest(grey.size(), CV_8U);
+  for (int y = 0; y < grey.rows; ++y) {
+    const uint8_t* g = grey.ptr<uint8_t>(y);
+    const uint8_t* pr = state.previous.ptr<uint8_t>(y);
+    const float* bg = state.background.ptr<float>(y);
+    float* ch = st.change.ptr<float>(y);
+    uint8_t* in = interest.ptr<uint8_t>(y);
+    for (int x = 0; x < grey.cols; ++x) {
+      const float gf = g[x];
+      const float d_bg = std::abs(gf - bg[x] * g_bg), d_prev = std::abs(gf - static_cast<float>(pr[x]) * g_prev);
+      ch[x] = d_bg;
+      in[x] = (d_bg > t_bg) | (d_prev > t_prev) ? 255 : 0;
+    }
+  }
   // Keep where a finger was found last frame: a finger resting on the glass
   // stops changing but must not vanish.
   const double keep_r = options_.keep_radius_px / factor_;
@@ -759,12 +774,19 @@ void CameraDetector::Interest(State& state) {
   cv::dilate(interest, st.interest, cv::Mat(), cv::Point(-1, -1), 2);
   // Slowly adapting background: fast where nothing is of interest, ten
   // times slower where something is (a hand leaving fades out, a hand
-  // staying is not absorbed at once).
-  cv::Mat rate(grey.size(), CV_32F, cv::Scalar(options_.background_rate));
-  rate.setTo(options_.background_rate * 0.1, st.interest);
-  cv::Mat delta = grey_f - state.background;
-  state.background += delta.mul(rate);
-  state.previous = grey.clone();
+  // staying is not absorbed at once). bg += (grey - bg) * rate, in float.
+  const float rate = static_cast<float>(options_.background_rate);
+  const float rate_interest = static_cast<float>(options_.background_rate * 0.1);
+  for (int y = 0; y < grey.rows; ++y) {
+    const uint8_t* g = grey.ptr<uint8_t>(y);
+    const uint8_t* in = st.interest.ptr<uint8_t>(y);
+    float* bg = state.background.ptr<float>(y);
+    for (int x = 0; x < grey.cols; ++x) {
+      const float delta = static_cast<float>(g[x]) - bg[x];
+      bg[x] = bg[x] + delta * (in[x] ? rate_interest : rate);
+    }
+  }
+  grey.copyTo(state.previous);
 }
 
 void CameraDetector::LowResLines() {

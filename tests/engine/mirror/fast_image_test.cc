@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/mirror/detector.h"
 #include "engine/sim/sim_source.h"
 
 namespace mt::mirror {
@@ -153,6 +154,54 @@ TEST(Canny16, WritesIntoAViewOfALargerBuffer) {
   EXPECT_EQ(cv::countNonZero(view.col(29) | view.col(30)), 60);  // the step's edge, top to bottom
   EXPECT_EQ(buffer.at<uint8_t>(0, 0), 7);  // nothing outside the view written
   EXPECT_EQ(buffer.at<uint8_t>(80, 90), 7);
+}
+
+// The detector's interest areas and change image, computed in one pass, are
+// the OpenCV expressions of the background model bit for bit: the model is
+// run here in those expressions beside the detector, frame after frame.
+TEST(CameraDetector, InterestIsTheOpenCvBackgroundModelBitForBit) {
+  sim::SimSource src(sim::SimSourceOptions{});
+  const auto rig = src.rig();
+  const int cam = 1;
+  const DetectorOptions o;
+  CameraDetector det(o, MirrorGeometry(rig.cameras[cam], rig.display), 4);
+  cv::Mat background, previous;
+  std::vector<cv::Point2d> last_tips;
+  int compared = 0;
+  for (int f = 0; f < 40; ++f) {
+    const DetectorStages& st = det.Process(src.Render(f).frames[cam].image);
+    const cv::Mat& grey = st.low_grey;
+    if (f == 0) {
+      grey.convertTo(background, CV_32F);
+      previous = grey.clone();
+    } else {
+      const double mean_now = cv::mean(grey)[0];
+      const double gain_bg = std::clamp(mean_now / std::max(1.0, cv::mean(background)[0]), 0.5, 2.0);
+      const double gain_prev = std::clamp(mean_now / std::max(1.0, cv::mean(previous)[0]), 0.5, 2.0);
+      cv::Mat grey_f, diff_bg, prev_f, diff_prev;
+      grey.convertTo(grey_f, CV_32F);
+      cv::absdiff(grey_f, background * gain_bg, diff_bg);
+      previous.convertTo(prev_f, CV_32F, gain_prev);
+      cv::absdiff(grey_f, prev_f, diff_prev);
+      cv::Mat interest = (diff_bg > o.background_diff_grey) | (diff_prev > o.frame_diff_grey);
+      for (const cv::Point2d& p : last_tips)
+        cv::circle(interest, cv::Point(cvRound((p.x - 1.5) / 4), cvRound((p.y - 1.5) / 4)),
+                   std::max(1, cvRound(o.keep_radius_px / 4)), cv::Scalar(255), cv::FILLED);
+      cv::Mat dilated;
+      cv::dilate(interest, dilated, cv::Mat(), cv::Point(-1, -1), 2);
+      ASSERT_EQ(Differing(st.change, diff_bg), 0) << "frame " << f;
+      ASSERT_EQ(Differing(st.interest, dilated), 0) << "frame " << f;
+      cv::Mat rate(grey.size(), CV_32F, cv::Scalar(o.background_rate));
+      rate.setTo(o.background_rate * 0.1, dilated);
+      cv::Mat delta = grey_f - background;
+      background += delta.mul(rate);
+      previous = grey.clone();
+      ++compared;
+    }
+    last_tips.clear();
+    for (const Detection& d : st.detections) last_tips.push_back(d.tip_px);
+  }
+  EXPECT_EQ(compared, 39);
 }
 
 }  // namespace
