@@ -586,7 +586,8 @@ void GradientsAndCanny(const cv::Mat& grey, double low, double high, cv::Mat& dx
   CV_Assert(grey.type() == CV_8U);
   // Isolated: grey may be a view of a larger buffer; what lies outside it is not this image.
   Sobel3x3(grey, dx, dy, sobel_rows);  // cv::Sobel dx and dy, BORDER_DEFAULT | BORDER_ISOLATED, in one pass
-  Canny16(dx, dy, edges, low, high, false, scratch);  // cv::Canny(dx, dy, edges, low, high), 1.6x as fast
+  // cv::Canny(dx, dy, edges, low, high); the gradients of an 8-bit image are at most 4 x 255.
+  Canny16(dx, dy, edges, low, high, false, scratch, 4 * 255);
 }
 
 // The lines of a Canny map whose top-left pixel is `origin` (full

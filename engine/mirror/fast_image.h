@@ -28,6 +28,7 @@ void Sobel3x3(const cv::Mat& grey, cv::Mat& dx, cv::Mat& dy, std::vector<int16_t
 // the sizes settle).
 struct CannyScratch {
   std::vector<int32_t> magnitude;  // three rows, one spare column each side
+  std::vector<int16_t> magnitude16;  // the same in 16 bits (L1 of small gradients)
   std::vector<uint8_t> map;        // 0 maybe an edge, 1 not, 2 an edge; one border all round
   std::vector<uint8_t*> stack;     // edge pixels whose neighbours are still to be looked at
 };
@@ -35,8 +36,11 @@ struct CannyScratch {
 // cv::Canny(dx, dy, edges, low, high, l2) of 16-bit gradients (outside the
 // image the magnitude is 0): non-maximum suppression in four directions,
 // then hysteresis over the 8-neighbourhood. Four pixels at a time, and only
-// those above `low` individually.
+// those above `low` individually. When the caller knows every |dx| and |dy|
+// is at most max_abs_gradient <= 16383 (a 3x3 Sobel of an 8-bit image: 1020)
+// the L1 magnitude fits in 16 bits, and the suppression runs eight pixels at
+// a time with the same result.
 void Canny16(const cv::Mat& dx, const cv::Mat& dy, cv::Mat& edges, double low, double high, bool l2,
-             CannyScratch& scratch);
+             CannyScratch& scratch, int max_abs_gradient = 32767);
 
 }  // namespace mt::mirror

@@ -133,7 +133,9 @@ void BM_CvSobel(benchmark::State& state) {
 }
 
 // Canny of the whole frame's gradients (the detector runs it on window groups).
-void RunCanny(benchmark::State& state, bool ours) {
+// mode 0: cv::Canny; 1: Canny16 in 32 bits; 2: Canny16 told the gradients
+// are an 8-bit image's (16-bit suppression, as the detector runs it).
+void RunCanny(benchmark::State& state, int mode) {
   std::vector<std::pair<cv::Mat, cv::Mat>> gradients;
   for (const cv::Mat& g : Greys()) {
     cv::Mat dx, dy;
@@ -146,16 +148,17 @@ void RunCanny(benchmark::State& state, bool ours) {
   size_t i = 0;
   for (auto _ : state) {
     const auto& [dx, dy] = gradients[i];
-    if (ours)
-      mt::mirror::Canny16(dx, dy, edges, 20, 80, false, scratch);
+    if (mode > 0)
+      mt::mirror::Canny16(dx, dy, edges, 20, 80, false, scratch, mode == 2 ? 4 * 255 : 32767);
     else
       cv::Canny(dx, dy, edges, 20, 80);
     benchmark::DoNotOptimize(edges.data);
     i = (i + 1) % gradients.size();
   }
 }
-void BM_Canny16(benchmark::State& state) { RunCanny(state, true); }
-void BM_CvCanny(benchmark::State& state) { RunCanny(state, false); }
+void BM_Canny16(benchmark::State& state) { RunCanny(state, 1); }
+void BM_Canny16Sobel8(benchmark::State& state) { RunCanny(state, 2); }
+void BM_CvCanny(benchmark::State& state) { RunCanny(state, 0); }
 
 BENCHMARK(BM_Multires)->Unit(benchmark::kMillisecond)->ComputeStatistics("median", [](const std::vector<double>& v) {
   std::vector<double> s = v;
@@ -169,6 +172,7 @@ BENCHMARK(BM_CvResizeArea)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Sobel3x3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CvSobel)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Canny16)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Canny16Sobel8)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CvCanny)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

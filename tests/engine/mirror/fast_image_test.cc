@@ -121,11 +121,14 @@ TEST(Canny16, IsOpenCvsCannyBitForBit) {
       cv::Sobel(im, dy, CV_16S, 0, 1, 3, 1, 0, border);
       for (bool l2 : {false, true}) {
         for (auto [low, high] : {std::pair{20.0, 80.0}, std::pair{10.0, 28.0}, std::pair{60.0, 30.0}}) {
-          cv::Mat ours, theirs;
+          cv::Mat ours, theirs, narrow;
           Canny16(dx, dy, ours, low, high, l2, scratch);
           cv::Canny(dx, dy, theirs, low, high, l2);
           EXPECT_EQ(Differing(ours, theirs), 0) << im.size() << " l2 " << l2 << " low " << low << " high " << high;
           EXPECT_GT(cv::countNonZero(theirs), 0);  // the test compares edges, not two empty maps
+          // The 16-bit suppression (L1 of an 8-bit image's Sobel gradients).
+          Canny16(dx, dy, narrow, low, high, l2, scratch, 4 * 255);
+          EXPECT_EQ(Differing(narrow, theirs), 0) << im.size() << " l2 " << l2 << " low " << low << " high " << high << " narrow";
         }
       }
       if (!isolated_view) {  // Canny of the image itself: its own gradients, border replicated
@@ -138,6 +141,32 @@ TEST(Canny16, IsOpenCvsCannyBitForBit) {
     }
   }
   EXPECT_EQ(images, 36);
+}
+
+// Gradient fields that are not an image's: every direction and magnitude up
+// to a Sobel's of an 8-bit image (+-1020), pixel by pixel at random, and the
+// same with |dx| = |dy| or one of them 0 (the direction test's edge cases).
+TEST(Canny16, TheSixteenBitSuppressionIsOpenCvsOnAnyGradientsOfAnEightBitImage) {
+  cv::RNG rng(11);
+  CannyScratch scratch;
+  int edges = 0;
+  for (int t = 0; t < 6; ++t) {
+    cv::Mat dx(120 + t, 161 + 3 * t, CV_16S), dy(dx.size(), CV_16S);
+    rng.fill(dx, cv::RNG::UNIFORM, -1020, 1021);
+    rng.fill(dy, cv::RNG::UNIFORM, -1020, 1021);
+    if (t == 1) dy = cv::abs(dx);
+    if (t == 2) dy.setTo(0, cv::abs(dy) < 400);
+    if (t == 3) dx.setTo(0, cv::abs(dx) < 400);
+    if (t >= 4) cv::GaussianBlur(dx, dx, cv::Size(5, 5), 1.5), cv::GaussianBlur(dy, dy, cv::Size(5, 5), 1.5);
+    for (auto [low, high] : {std::pair{20.0, 80.0}, std::pair{300.0, 900.0}, std::pair{0.0, 1500.0}}) {
+      cv::Mat ours, theirs;
+      Canny16(dx, dy, ours, low, high, false, scratch, 1020);
+      cv::Canny(dx, dy, theirs, low, high, false);
+      EXPECT_EQ(Differing(ours, theirs), 0) << "case " << t << " low " << low << " high " << high;
+      edges += cv::countNonZero(theirs);
+    }
+  }
+  EXPECT_GT(edges, 50000);  // edges compared, not empty maps (the smoothed fields have few strong pixels)
 }
 
 TEST(Canny16, WritesIntoAViewOfALargerBuffer) {
