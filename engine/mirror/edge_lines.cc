@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <string>
+
+#include <opencv2/core/hal/intrin.hpp>
 
 namespace mt::mirror {
 
@@ -24,6 +25,24 @@ void EdgeLine::Refit() {
   rms_px = n > 0 ? std::sqrt(std::max(0.0, sse) / n) : 0;
   support = static_cast<int>(n);
 }
+
+namespace {
+
+// The first nonzero pixel at or after x in a row of w (w when none): edge
+// maps are mostly empty, so sixteen pixels are looked at a time.
+int NextEdge(const int8_t* s, int x, int w) {
+#if CV_SIMD128
+  const cv::v_uint8x16 zero = cv::v_setzero_u8();
+  for (; x + 16 <= w; x += 16) {
+    const unsigned set = static_cast<unsigned>(cv::v_signmask(cv::v_load(reinterpret_cast<const uint8_t*>(s) + x) != zero));
+    if (set) return x + __builtin_ctz(set);
+  }
+#endif
+  while (x < w && !s[x]) ++x;
+  return x;
+}
+
+}  // namespace
 
 std::vector<EdgeChain> GrowVerticalRegions(const cv::Mat& sign, const cv::Mat& strength, int min_rows) {
   CV_Assert(sign.type() == CV_8S && strength.type() == CV_16S && sign.size() == strength.size());
@@ -51,13 +70,7 @@ std::vector<EdgeChain> GrowVerticalRegions(const cv::Mat& sign, const cv::Mat& s
     const int8_t* s = sign.ptr<int8_t>(y);
     const int16_t* g = strength.ptr<int16_t>(y);
     std::fill(cur.begin(), cur.end(), -1);
-    for (int x = 0; x < w; ++x) {
-      if (!s[x]) {
-        // Edge maps are mostly empty: skip eight empty pixels at a time.
-        uint64_t eight;
-        while (x + 9 <= w && (std::memcpy(&eight, s + x + 1, 8), eight == 0)) x += 8;
-        continue;
-      }
+    for (int x = NextEdge(s, 0, w); x < w; x = NextEdge(s, x + 1, w)) {
       // A run of three or more edge pixels along a row is a horizontal edge
       // crossing: skip it so a vertical edge is not led astray (joining
       // bridges the one-row break).
