@@ -595,10 +595,9 @@ void GradientsAndCanny(const cv::Mat& grey, double low, double high, cv::Mat& dx
 // mirror direction (horizontal edges: noise).
 std::vector<EdgeLine> CannyLines(const cv::Mat& edges, const cv::Mat& dx, cv::Point origin, const LineFitOptions& lo,
                                  const JoinOptions& jo, const MirrorGeometry* geometry, double max_slope_deg) {
-  cv::Mat sign(edges.size(), CV_8S, cv::Scalar(0));
-  sign.setTo(1, edges);  // unsigned: the background behind a finger changes brightness along it
+  // Unsigned (every edge +1): the background behind a finger changes brightness along it.
   std::vector<EdgeLine> out;
-  for (const auto& l : JoinBrokenLines(FitLines(GrowVerticalRegions(sign, dx, lo.min_rows), lo), jo)) {
+  for (const auto& l : JoinBrokenLines(FitLines(GrowVerticalRegionsUnsigned(edges, dx, lo.min_rows), lo), jo)) {
     EdgeLine s = Shifted(l, origin.x, origin.y);
     const double md = geometry ? geometry->MirrorDirectionDegFast(s.Bottom()) : 0.0;
     if (std::abs(s.AngleDeg() - md) <= max_slope_deg) out.push_back(s);

@@ -42,10 +42,9 @@ int NextEdge(const int8_t* s, int x, int w) {
   return x;
 }
 
-}  // namespace
-
-std::vector<EdgeChain> GrowVerticalRegions(const cv::Mat& sign, const cv::Mat& strength, int min_rows) {
-  CV_Assert(sign.type() == CV_8S && strength.type() == CV_16S && sign.size() == strength.size());
+// unsigned_edges: any nonzero pixel is +1.
+std::vector<EdgeChain> Grow(const cv::Mat& sign, const cv::Mat& strength, int min_rows, bool unsigned_edges) {
+  CV_Assert(sign.depth() == CV_8S && sign.channels() == 1 && strength.type() == CV_16S && sign.size() == strength.size());
   const int w = sign.cols, h = sign.rows;
   // A chain while it grows: one pixel a row from y0; its last four columns
   // (for its direction) in a ring, the newest at (n - 1) & 3. The pixels go
@@ -69,6 +68,7 @@ std::vector<EdgeChain> GrowVerticalRegions(const cv::Mat& sign, const cv::Mat& s
   for (int y = 0; y < h; ++y) {
     const int8_t* s = sign.ptr<int8_t>(y);
     const int16_t* g = strength.ptr<int16_t>(y);
+    auto value = [&](int x) { return unsigned_edges ? 1 : static_cast<int>(s[x]); };
     std::fill(cur.begin(), cur.end(), -1);
     for (int x = NextEdge(s, 0, w); x < w; x = NextEdge(s, x + 1, w)) {
       // A run of three or more edge pixels along a row is a horizontal edge
@@ -87,7 +87,7 @@ std::vector<EdgeChain> GrowVerticalRegions(const cv::Mat& sign, const cv::Mat& s
         double best = 1.6;
         for (int dx = -1; dx <= 1; ++dx) {
           int c = prev[px + dx + 1];
-          if (c < 0 || chains[c].sign != s[px] || chains[c].extended_row == y) continue;
+          if (c < 0 || chains[c].sign != value(px) || chains[c].extended_row == y) continue;
           const Growing& ch = chains[c];
           const int newest = ch.last[(ch.n - 1) & 3];
           double slope = ch.n >= 4 ? (newest - ch.last[ch.n & 3]) / 3.0 : 0.0;  // xs[n-1] - xs[n-4]
@@ -96,7 +96,7 @@ std::vector<EdgeChain> GrowVerticalRegions(const cv::Mat& sign, const cv::Mat& s
         }
         if (chosen < 0) {
           chosen = static_cast<int>(chains.size());
-          chains.push_back(Growing{s[px], y, 0, -1, {0, 0, 0, 0}});
+          chains.push_back(Growing{value(px), y, 0, -1, {0, 0, 0, 0}});
         }
         Growing& ch = chains[chosen];
         ch.last[ch.n & 3] = px;
@@ -129,6 +129,20 @@ std::vector<EdgeChain> GrowVerticalRegions(const cv::Mat& sign, const cv::Mat& s
     out[k].strengths.push_back(p.strength);
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<EdgeChain> GrowVerticalRegions(const cv::Mat& sign, const cv::Mat& strength, int min_rows) {
+  CV_Assert(sign.type() == CV_8S);
+  return Grow(sign, strength, min_rows, false);
+}
+
+std::vector<EdgeChain> GrowVerticalRegionsUnsigned(const cv::Mat& edges, const cv::Mat& strength, int min_rows) {
+  CV_Assert(edges.type() == CV_8U);
+  // Read as signed bytes: only zero or not matters.
+  const cv::Mat as_signed(edges.rows, edges.cols, CV_8S, const_cast<uint8_t*>(edges.data), edges.step[0]);
+  return Grow(as_signed, strength, min_rows, true);
 }
 
 namespace {

@@ -46,6 +46,9 @@ struct EdgeLine {
 // edge touches the middle of another they stay two regions (unlike 4-way
 // growing). Regions shorter than min_rows are dropped.
 std::vector<EdgeChain> GrowVerticalRegions(const cv::Mat& sign, const cv::Mat& strength, int min_rows);
+// The same for an unsigned edge map (CV_8U, nonzero: an edge, such as a
+// Canny map): every edge pixel counts as +1.
+std::vector<EdgeChain> GrowVerticalRegionsUnsigned(const cv::Mat& edges, const cv::Mat& strength, int min_rows);
 
 struct LineFitOptions {
   int min_rows = 5;

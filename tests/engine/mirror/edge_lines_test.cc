@@ -29,6 +29,34 @@ TEST(GrowVerticalRegions, EndTouchingAnotherEdgeStaysTwoRegions) {
   EXPECT_EQ(chains[1].xs.size(), 13u);
 }
 
+// An unsigned edge map (a Canny map) grows the regions the same map as +1
+// signs grows: on random sparse maps of every width (the row scan's SIMD
+// tail), and on a view of a larger map.
+TEST(GrowVerticalRegions, AnUnsignedMapGrowsAsItsPlusOneSigns) {
+  cv::RNG rng(5);
+  int chains_seen = 0;
+  for (int t = 0; t < 40; ++t) {
+    cv::Mat big(90, 120, CV_8U), r(90, 120, CV_8U), strength(90, 120, CV_16S);
+    rng.fill(r, cv::RNG::UNIFORM, 0, 100);
+    big = (r < 4 + t % 10) & 255;  // 4-13% edge pixels
+    rng.fill(strength, cv::RNG::UNIFORM, -300, 300);
+    const cv::Rect view(t % 7, t % 5, 17 + 2 * t, 60 + t % 20);
+    const cv::Mat edges = big(view), g = strength(view);
+    cv::Mat sign(edges.size(), CV_8S, cv::Scalar(0));
+    sign.setTo(1, edges);
+    const auto a = GrowVerticalRegions(sign, g, 3), b = GrowVerticalRegionsUnsigned(edges, g, 3);
+    ASSERT_EQ(a.size(), b.size()) << "case " << t;
+    for (size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].sign, b[k].sign);
+      EXPECT_EQ(a[k].y0, b[k].y0);
+      EXPECT_EQ(a[k].xs, b[k].xs);
+      EXPECT_EQ(a[k].strengths, b[k].strengths);
+    }
+    chains_seen += static_cast<int>(a.size());
+  }
+  EXPECT_GT(chains_seen, 100);
+}
+
 TEST(GrowVerticalRegions, HorizontalRunsDoNotCarryAnEdge) {
   EdgeImage e;
   for (int y = 0; y <= 20; ++y) e.Set(30, y);
