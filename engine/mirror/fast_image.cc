@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 #include <opencv2/core/hal/intrin.hpp>
 
@@ -89,16 +90,29 @@ void Sobel3x3(const cv::Mat& grey, cv::Mat& dx, cv::Mat& dy, std::vector<int16_t
 
 namespace {
 
-// Canny16's non-maximum suppression for L1 magnitudes that fit in 16 bits
-// (every |dx|, |dy| <= 16383, low >= 0), eight pixels at a time. The
-// direction test of the 32-bit path, ay 2^15 < ax tg22 (horizontal) and
-// ay 2^15 > ax (tg22 + 2^16) (vertical), in 16 bits: with t = ax tg22 / 2^15,
-// which is never a whole number for ax > 0 (tg22 is odd), ay < t is
-// ay <= floor(t) and ay - 2 ax > t is ay - 2 ax > floor(t); floor(t) is the
-// high half of (2 ax) tg22. (ax = ay = 0 has magnitude 0, never above low.)
-// Writes m (0 kept, 2 kept and strong, pushed) for the row y.
-void SuppressRow16(const int16_t* p, const int16_t* c, const int16_t* n, const int16_t* xr, const int16_t* yr, int w,
-                   int16_t low, int16_t high, int tg22, uint8_t* m, std::vector<uint8_t*>& stack) {
+#if CV_SIMD128
+inline cv::v_int16x8 SetAll(int16_t v, cv::v_int16x8) { return cv::v_setall_s16(v); }
+inline cv::v_int32x4 SetAll(int32_t v, cv::v_int32x4) { return cv::v_setall_s32(v); }
+inline cv::v_int16x8 LoadGradient(const int16_t* g, cv::v_int16x8) { return cv::v_load(g); }
+inline cv::v_int32x4 LoadGradient(const int16_t* g, cv::v_int32x4) { return cv::v_load_expand(g); }
+#endif
+
+// Canny16's non-maximum suppression of one row (magnitudes c, the rows
+// above and below p and n, one spare 0 column each side; gradients xr, yr):
+// a kept pixel's map entry m[x] becomes 2 (and goes on the stack) above
+// `high`, else 0 (an edge if hysteresis reaches it). T = int32_t: any
+// magnitude, four pixels at a time. T = int16_t: L1 magnitudes of gradients
+// of at most 16383 (low >= 0), eight at a time, with the direction test in
+// 16 bits. The 32-bit test is OpenCV's, ay 2^15 < ax tg22 (across the row)
+// and ay 2^15 > ax (tg22 + 2^16) (along the column); with t = ax tg22 / 2^15,
+// which is never a whole number for ax > 0 (tg22 is odd), they are ay <=
+// floor(t) and ay - 2 ax > floor(t), and floor(t) is the high half of the
+// 16-bit product (2 ax) tg22. (ax = ay = 0 has magnitude 0, never above low.)
+template <class T>
+void SuppressRow(const T* p, const T* c, const T* n, const int16_t* xr, const int16_t* yr, int w, int low, int high,
+                 int tg22, uint8_t* m, std::vector<uint8_t*>& stack) {
+  constexpr bool kNarrow = std::is_same_v<T, int16_t>;
+  constexpr int kShift = 15;
   auto keep = [&](int x, bool strong) {
     if (strong) {
       m[x] = 2;
@@ -109,24 +123,31 @@ void SuppressRow16(const int16_t* p, const int16_t* c, const int16_t* n, const i
   };
   int x = 0;
 #if CV_SIMD128
-  const cv::v_int16x8 v_low = cv::v_setall_s16(low), v_high = cv::v_setall_s16(high);
-  const cv::v_int16x8 v_tg22 = cv::v_setall_s16(static_cast<int16_t>(tg22)), zero = cv::v_setzero_s16();
-  for (; x + 8 <= w; x += 8) {
-    const cv::v_int16x8 v = cv::v_load(c + x);
-    const cv::v_int16x8 above_low = v > v_low;
+  using V = std::conditional_t<kNarrow, cv::v_int16x8, cv::v_int32x4>;
+  const V v_low = SetAll(static_cast<T>(low), V()), v_high = SetAll(static_cast<T>(high), V());
+  const V v_tg22 = SetAll(static_cast<T>(tg22), V()), zero = SetAll(T(0), V());
+  for (; x + V::nlanes <= w; x += V::nlanes) {
+    const V v = cv::v_load(c + x);
+    const V above_low = v > v_low;
     if (!cv::v_signmask(above_low)) continue;
-    const cv::v_int16x8 xs = cv::v_load(xr + x), ys = cv::v_load(yr + x);
-    const cv::v_int16x8 ax = cv::v_reinterpret_as_s16(cv::v_abs(xs)), ay = cv::v_reinterpret_as_s16(cv::v_abs(ys));
-    const cv::v_int16x8 ax2 = ax + ax;
-    const cv::v_int16x8 t = cv::v_mul_hi(ax2, v_tg22);
-    const cv::v_int16x8 horizontal = ay <= t, vertical = (ay - ax2) > t;
-    const cv::v_int16x8 opposite = (xs ^ ys) < zero;  // the diagonal runs up-right
-    const cv::v_int16x8 keep_h = (v > cv::v_load(c + x - 1)) & (v >= cv::v_load(c + x + 1));
-    const cv::v_int16x8 keep_v = (v > cv::v_load(p + x)) & (v >= cv::v_load(n + x));
-    const cv::v_int16x8 before = cv::v_select(opposite, cv::v_load(p + x + 1), cv::v_load(p + x - 1));
-    const cv::v_int16x8 after = cv::v_select(opposite, cv::v_load(n + x - 1), cv::v_load(n + x + 1));
-    const cv::v_int16x8 keep_d = (v > before) & (v > after);
-    const cv::v_int16x8 kept = above_low & cv::v_select(horizontal, keep_h, cv::v_select(vertical, keep_v, keep_d));
+    const V xs = LoadGradient(xr + x, V()), ys = LoadGradient(yr + x, V());
+    V horizontal, vertical;
+    if constexpr (kNarrow) {
+      const V ax = cv::v_reinterpret_as_s16(cv::v_abs(xs)), ay = cv::v_reinterpret_as_s16(cv::v_abs(ys));
+      const V ax2 = ax + ax, t = cv::v_mul_hi(ax2, v_tg22);
+      horizontal = ay <= t, vertical = (ay - ax2) > t;
+    } else {
+      const V ax = cv::v_reinterpret_as_s32(cv::v_abs(xs)), ay = cv::v_reinterpret_as_s32(cv::v_abs(ys)) << kShift;
+      const V tg22x = ax * v_tg22, tg67x = tg22x + (ax << (kShift + 1));
+      horizontal = ay < tg22x, vertical = ay > tg67x;
+    }
+    const V opposite = (xs ^ ys) < zero;  // the diagonal runs up-right
+    const V keep_h = (v > cv::v_load(c + x - 1)) & (v >= cv::v_load(c + x + 1));
+    const V keep_v = (v > cv::v_load(p + x)) & (v >= cv::v_load(n + x));
+    const V before = cv::v_select(opposite, cv::v_load(p + x + 1), cv::v_load(p + x - 1));
+    const V after = cv::v_select(opposite, cv::v_load(n + x - 1), cv::v_load(n + x + 1));
+    const V keep_d = (v > before) & (v > after);
+    const V kept = above_low & cv::v_select(horizontal, keep_h, cv::v_select(vertical, keep_v, keep_d));
     unsigned bits = static_cast<unsigned>(cv::v_signmask(kept));
     if (!bits) continue;
     const unsigned strong = static_cast<unsigned>(cv::v_signmask(kept & (v > v_high)));
@@ -141,17 +162,67 @@ void SuppressRow16(const int16_t* p, const int16_t* c, const int16_t* n, const i
     if (v <= low) continue;
     const int xs = xr[x], ys = yr[x];
     const int ax = std::abs(xs), ay = std::abs(ys);
-    const int t = (2 * ax * tg22) >> 16;
+    bool across, along;
+    if constexpr (kNarrow) {
+      const int t = (2 * ax * tg22) >> 16;
+      across = ay <= t, along = ay - 2 * ax > t;
+    } else {
+      const int tg22x = ax * tg22, tg67x = tg22x + (ax << (kShift + 1));
+      across = (ay << kShift) < tg22x, along = (ay << kShift) > tg67x;
+    }
     bool kept;
-    if (ay <= t) {
+    if (across) {
       kept = v > c[x - 1] && v >= c[x + 1];
-    } else if (ay - 2 * ax > t) {
+    } else if (along) {
       kept = v > p[x] && v >= n[x];
     } else {
       const int sg = (xs ^ ys) < 0 ? -1 : 1;
       kept = v > p[x - sg] && v > n[x + sg];
     }
     if (kept) keep(x, v > high);
+  }
+}
+
+// Every row's magnitude (three rows kept in `rows`, one spare column each
+// side) and suppression into the map (one border all round).
+template <class T>
+void Suppress(const cv::Mat& dx, const cv::Mat& dy, bool l2, int low, int high, std::vector<T>& rows_buffer,
+              std::vector<uint8_t>& map, std::vector<uint8_t*>& stack) {
+  const int w = dx.cols, h = dx.rows;
+  const std::ptrdiff_t ms = w + 2;
+  rows_buffer.assign(static_cast<size_t>(3 * ms), 0);
+  T* rows[3] = {rows_buffer.data() + 1, rows_buffer.data() + ms + 1, rows_buffer.data() + 2 * ms + 1};
+  auto magnitude_row = [&](int y, T* out) {
+    if (y >= h) {
+      std::memset(out, 0, static_cast<size_t>(w) * sizeof(T));
+      return;
+    }
+    const int16_t* a = dx.ptr<int16_t>(y);
+    const int16_t* b = dy.ptr<int16_t>(y);
+    int x = 0;
+    if constexpr (std::is_same_v<T, int16_t>) {
+#if CV_SIMD128
+      for (; x + 8 <= w; x += 8)
+        cv::v_store(out + x, cv::v_reinterpret_as_s16(cv::v_abs(cv::v_load(a + x)) + cv::v_abs(cv::v_load(b + x))));
+#endif
+      for (; x < w; ++x) out[x] = static_cast<int16_t>(std::abs(a[x]) + std::abs(b[x]));
+    } else if (l2) {
+      for (; x < w; ++x) out[x] = int32_t(a[x]) * a[x] + int32_t(b[x]) * b[x];
+    } else {
+      for (; x < w; ++x) out[x] = std::abs(int32_t(a[x])) + std::abs(int32_t(b[x]));
+    }
+  };
+  // tan(22.5 deg) in 15-bit fixed point: the gradient's direction is across
+  // the row, along the column or one of the diagonals, decided in integers.
+  const int tg22 = static_cast<int>(0.4142135623730950488016887242097 * (1 << 15) + 0.5);
+  magnitude_row(0, rows[1]);
+  for (int y = 0; y < h; ++y) {
+    magnitude_row(y + 1, rows[2]);
+    uint8_t* m = map.data() + ms * (y + 1) + 1;
+    std::memset(m - 1, 1, static_cast<size_t>(w + 2));
+    SuppressRow<T>(rows[0], rows[1], rows[2], dx.ptr<int16_t>(y), dy.ptr<int16_t>(y), w, low, high, tg22, m, stack);
+    T* t = rows[0];
+    rows[0] = rows[1], rows[1] = rows[2], rows[2] = t;
   }
 }
 
@@ -169,126 +240,14 @@ void Canny16(const cv::Mat& dx, const cv::Mat& dy, cv::Mat& edges, double low_t,
   }
   const int low = cvFloor(low_t), high = cvFloor(high_t);
   const std::ptrdiff_t ms = w + 2;
-  s.magnitude.assign(static_cast<size_t>(3 * ms), 0);
   s.map.resize(static_cast<size_t>(ms * (h + 2)));
   std::memset(s.map.data(), 1, static_cast<size_t>(ms));
   std::memset(s.map.data() + ms * (h + 1), 1, static_cast<size_t>(ms));
   s.stack.clear();
-  // The previous, this and the next row's magnitude; the spare columns stay 0.
-  int32_t* rows[3] = {s.magnitude.data() + 1, s.magnitude.data() + ms + 1, s.magnitude.data() + 2 * ms + 1};
-  auto magnitude_row = [&](int y, int32_t* out) {
-    if (y >= h) {
-      std::memset(out, 0, static_cast<size_t>(w) * sizeof(int32_t));
-      return;
-    }
-    const int16_t* a = dx.ptr<int16_t>(y);
-    const int16_t* b = dy.ptr<int16_t>(y);
-    if (l2)
-      for (int x = 0; x < w; ++x) out[x] = int32_t(a[x]) * a[x] + int32_t(b[x]) * b[x];
-    else
-      for (int x = 0; x < w; ++x) out[x] = std::abs(int32_t(a[x])) + std::abs(int32_t(b[x]));
-  };
-  // tan(22.5 deg) in 15-bit fixed point (below).
-  constexpr int kShift = 15;
-  const int tg22 = static_cast<int>(0.4142135623730950488016887242097 * (1 << kShift) + 0.5);
-  if (!l2 && low >= 0 && max_abs_gradient <= 16383) {
-    // L1 magnitudes of at most 32766: the suppression in 16 bits.
-    s.magnitude16.assign(static_cast<size_t>(3 * ms), 0);
-    int16_t* r16[3] = {s.magnitude16.data() + 1, s.magnitude16.data() + ms + 1, s.magnitude16.data() + 2 * ms + 1};
-    auto magnitude16 = [&](int y, int16_t* out) {
-      if (y >= h) {
-        std::memset(out, 0, static_cast<size_t>(w) * sizeof(int16_t));
-        return;
-      }
-      const int16_t* a = dx.ptr<int16_t>(y);
-      const int16_t* b = dy.ptr<int16_t>(y);
-      int x = 0;
-#if CV_SIMD128
-      for (; x + 8 <= w; x += 8)
-        cv::v_store(out + x, cv::v_reinterpret_as_s16(cv::v_abs(cv::v_load(a + x)) + cv::v_abs(cv::v_load(b + x))));
-#endif
-      for (; x < w; ++x) out[x] = static_cast<int16_t>(std::abs(a[x]) + std::abs(b[x]));
-    };
-    const int16_t low16 = static_cast<int16_t>(std::min(low, 32767)), high16 = static_cast<int16_t>(std::min(high, 32767));
-    magnitude16(0, r16[1]);
-    for (int y = 0; y < h; ++y) {
-      magnitude16(y + 1, r16[2]);
-      uint8_t* m = s.map.data() + ms * (y + 1) + 1;
-      std::memset(m - 1, 1, static_cast<size_t>(w + 2));
-      SuppressRow16(r16[0], r16[1], r16[2], dx.ptr<int16_t>(y), dy.ptr<int16_t>(y), w, low16, high16, tg22, m, s.stack);
-      int16_t* t = r16[0];
-      r16[0] = r16[1], r16[1] = r16[2], r16[2] = t;
-    }
-  } else {
-    magnitude_row(0, rows[1]);
-    // The gradient's direction is horizontal, vertical or one of the
-    // diagonals, decided in integers.
-    const cv::v_int32x4 v_low = cv::v_setall_s32(low), v_high = cv::v_setall_s32(high), v_tg22 = cv::v_setall_s32(tg22);
-    const cv::v_int32x4 zero = cv::v_setzero_s32();
-    for (int y = 0; y < h; ++y) {
-      magnitude_row(y + 1, rows[2]);
-      uint8_t* m = s.map.data() + ms * (y + 1) + 1;
-      std::memset(m - 1, 1, static_cast<size_t>(w + 2));
-      const int32_t *p = rows[0], *c = rows[1], *n = rows[2];
-      const int16_t* xr = dx.ptr<int16_t>(y);
-      const int16_t* yr = dy.ptr<int16_t>(y);
-      // A kept pixel: 2 (and on the stack) above `high`, else 0 (an edge if
-      // hysteresis reaches it).
-      auto keep = [&](int x, bool strong) {
-        if (strong) {
-          m[x] = 2;
-          s.stack.push_back(m + x);
-        } else {
-          m[x] = 0;
-        }
-      };
-      int x = 0;
-      for (; x + 4 <= w; x += 4) {
-        const cv::v_int32x4 v = cv::v_load(c + x);
-        const cv::v_int32x4 above_low = v > v_low;
-        if (!cv::v_signmask(above_low)) continue;
-        const cv::v_int32x4 xs = cv::v_load_expand(xr + x), ys = cv::v_load_expand(yr + x);
-        const cv::v_int32x4 ax = cv::v_reinterpret_as_s32(cv::v_abs(xs));
-        const cv::v_int32x4 ay = cv::v_reinterpret_as_s32(cv::v_abs(ys)) << kShift;
-        const cv::v_int32x4 tg22x = ax * v_tg22;
-        const cv::v_int32x4 tg67x = tg22x + (ax << (kShift + 1));
-        const cv::v_int32x4 horizontal = ay < tg22x, vertical = ay > tg67x;
-        const cv::v_int32x4 opposite = (xs ^ ys) < zero;  // the diagonal runs up-right
-        const cv::v_int32x4 keep_h = (v > cv::v_load(c + x - 1)) & (v >= cv::v_load(c + x + 1));
-        const cv::v_int32x4 keep_v = (v > cv::v_load(p + x)) & (v >= cv::v_load(n + x));
-        const cv::v_int32x4 before = cv::v_select(opposite, cv::v_load(p + x + 1), cv::v_load(p + x - 1));
-        const cv::v_int32x4 after = cv::v_select(opposite, cv::v_load(n + x - 1), cv::v_load(n + x + 1));
-        const cv::v_int32x4 keep_d = (v > before) & (v > after);
-        const cv::v_int32x4 kept = above_low & cv::v_select(horizontal, keep_h, cv::v_select(vertical, keep_v, keep_d));
-        unsigned bits = static_cast<unsigned>(cv::v_signmask(kept));
-        if (!bits) continue;
-        const unsigned strong = static_cast<unsigned>(cv::v_signmask(kept & (v > v_high)));
-        for (; bits; bits &= bits - 1) {
-          const int k = __builtin_ctz(bits);
-          keep(x + k, (strong >> k) & 1);
-        }
-      }
-      for (; x < w; ++x) {
-        const int v = c[x];
-        if (v <= low) continue;
-        const int xs = xr[x], ys = yr[x];
-        const int ax = std::abs(xs), ay = std::abs(ys) << kShift;
-        const int tg22x = ax * tg22, tg67x = tg22x + (ax << (kShift + 1));
-        bool kept;
-        if (ay < tg22x) {
-          kept = v > c[x - 1] && v >= c[x + 1];
-        } else if (ay > tg67x) {
-          kept = v > p[x] && v >= n[x];
-        } else {
-          const int sg = (xs ^ ys) < 0 ? -1 : 1;
-          kept = v > p[x - sg] && v > n[x + sg];
-        }
-        if (kept) keep(x, v > high);
-      }
-      int32_t* t = rows[0];
-      rows[0] = rows[1], rows[1] = rows[2], rows[2] = t;
-    }
-  }
+  if (!l2 && low >= 0 && max_abs_gradient <= 16383)  // L1 magnitudes of at most 32766: in 16 bits
+    Suppress<int16_t>(dx, dy, false, std::min(low, 32767), std::min(high, 32767), s.magnitude16, s.map, s.stack);
+  else
+    Suppress<int32_t>(dx, dy, l2, low, high, s.magnitude, s.map, s.stack);
   // Hysteresis: every candidate 8-connected to an edge pixel is one.
   const std::ptrdiff_t around[8] = {-1, 1, -ms - 1, -ms, -ms + 1, ms - 1, ms, ms + 1};
   while (!s.stack.empty()) {
