@@ -1076,7 +1076,12 @@ void CameraDetector::HighRes(const cv::Mat& image) {
   // its edges as they are, so where its area would be seeded is known now:
   // when that pixel and its neighbours are not skin, the area cannot start
   // (FillFinger) and the window is not looked at. Most of them lie on the
-  // wrong side of their edge.
+  // wrong side of their edge. The same test on the low-resolution edges of
+  // an unreflected pair (the high-resolution pass would refine them, moving
+  // the seed a little) takes a third of those windows, half their pixels:
+  // on six sessions they were 40% of all windows' pixels for an eighth of
+  // the true tips, and without the ones it takes both 2D and end-to-end
+  // precision and recall rose slightly (README, round 14).
   if (skin) {
     auto seed_off_skin = [&](const LowResFinger& f) {
       const double y_end = std::max(f.left.y1, f.right.y1);
@@ -1085,7 +1090,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
       const cv::Point seed = AreaSeed(f.left, f.right, y_end, width);
       return !f.roi.contains(seed) || !SkinNear(image, seed, options_);
     };
-    std::erase_if(st.low_fingers, [&](const LowResFinger& f) { return f.single_edge && seed_off_skin(f); });
+    std::erase_if(st.low_fingers, [&](const LowResFinger& f) { return (f.single_edge || f.unreflected) && seed_off_skin(f); });
   }
   // Windows overlap (the sum of their areas is often twice their union):
   // gradients and Canny once over each group of overlapping windows (the
