@@ -27,6 +27,11 @@ const TrackerOptionInfo kTable[] = {
     {"single_view_max_frames", "frames", "... and for at most this many frames in a row (the depth along the line is the prediction's guess)", &O::single_view_max_frames, 0, 300},
     {"min_separation_mm", "mm", "Two fingertips closer than this are one tip seen twice (a finger is about 16 mm thick; correspondence offers a second hypothesis of one tip up to about 12 mm off)", &O::min_separation_mm, 0, 50},
     {"min_stack_mm", "mm", "... and a fingertip right above another is this much higher: two cameras' detections up a finger's shaft meet in a ghost 15-20 mm over its tip (0: min_separation_mm alone)", &O::min_stack_mm, 0, 100},
+    {"revive_max_s", "s", "A finger lost (hidden, missed) and found again within this long near where it was keeps its id: a new track, when first reported, takes the id of the nearest such lost track (0: off)", &O::revive_max_s, 0, 60},
+    {"revive_gate_mm", "mm", "... if it appears within this distance of where that track was last seen, plus", &O::revive_gate_mm, 0, 200},
+    {"revive_speed_mm_s", "mm/s", "... this much for each second it was gone (it moved while hidden),", &O::revive_speed_mm_s, 0, 2000},
+    {"revive_max_mm", "mm", "... but never further than this", &O::revive_max_mm, 0, 500},
+    {"revive_min_hits", "frames", "... and only the id of a track seen in 3D this many frames (not a ghost's)", &O::revive_min_hits, 0, 1000},
 };
 }  // namespace
 
@@ -159,6 +164,8 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     tr.tip.position = p;
     tr.tip.predicted = false;
     tr.tip.missed_frames = 0;
+    tr.seen_at = p;
+    tr.seen_time_s = time_s;
   };
   for (int t = 0; t < nt; ++t) {
     Track& tr = tracks_[t];
@@ -228,7 +235,14 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     }
   for (size_t i = 0; i < tracks_.size(); ++i)
     if (merged[i]) tracks_[i].tip.missed_frames = options_.max_missed_frames + 1;
-  // End tracks missed too long (and the merged ones); start new ones.
+  // End tracks missed too long (and the merged ones: one tip seen twice);
+  // start new ones. An ended finger's id may come back (Revive).
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    const Track& t = tracks_[i];
+    if (!merged[i] && t.tip.missed_frames > options_.max_missed_frames && t.announced &&
+        t.hits + t.id_hits >= options_.revive_min_hits)
+      lost_.push_back({t.tip.id, t.hits + t.id_hits, t.seen_at, t.seen_time_s});
+  }
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
                                [&](const Track& t) { return t.tip.missed_frames > options_.max_missed_frames; }),
                 tracks_.end());
@@ -242,11 +256,14 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     t.tip.position = meas[m].point_in_display;
     if (meas[m].direction) DirectionAngles(*meas[m].direction, &t.tip.yaw_deg, &t.tip.pitch_deg), t.tip.has_direction = true;
     t.last_time_s = time_s;
+    t.seen_at = t.tip.position;
+    t.seen_time_s = time_s;
     t.hits = 1;
     t.streak = 1;
     t.confirmed = Confirms(t.streak, meas[m].views);
     tracks_.push_back(t);
   }
+  Revive(time_s);
   std::vector<TrackedTip> out;
   for (auto& t : tracks_) {
     ++t.tip.age_frames;
@@ -264,6 +281,59 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     if (t.confirmed && t.tip.missed_frames <= report) out.push_back(t.tip);
   }
   return out;
+}
+
+void FingertipTracker::Revive(double time_s) {
+  std::erase_if(lost_, [&](const Lost& l) { return time_s - l.seen_time_s > options_.revive_max_s; });
+  std::vector<size_t> fresh;  // tracks reported for the first time now
+  for (size_t n = 0; n < tracks_.size(); ++n)
+    if (tracks_[n].confirmed && !tracks_[n].announced) fresh.push_back(n);
+  for (size_t n : fresh) tracks_[n].announced = true;  // (a fresh track is seen now: never a candidate)
+  if (options_.revive_max_s <= 0 || fresh.empty()) return;
+  // Candidates: ended tracks, and live ones no longer reported (they coast
+  // on, unseen), each within its gate of a fresh track; nearest pairs first.
+  auto gate = [&](double since_s) {
+    return std::min(options_.revive_max_mm, options_.revive_gate_mm + options_.revive_speed_mm_s * since_s);
+  };
+  std::vector<std::tuple<double, size_t, int>> pairs;  // distance, fresh track, candidate (lost k: -1 - k; live: index)
+  for (size_t n : fresh) {
+    const cv::Point3d& p = tracks_[n].tip.position;
+    for (size_t k = 0; k < lost_.size(); ++k) {
+      const double d = cv::norm(p - lost_[k].seen_at);
+      if (d <= gate(time_s - lost_[k].seen_time_s)) pairs.emplace_back(d, n, -1 - static_cast<int>(k));
+    }
+    for (size_t k = 0; k < tracks_.size(); ++k) {
+      const Track& old = tracks_[k];
+      if (!old.announced || old.hits + old.id_hits < options_.revive_min_hits ||
+          old.tip.missed_frames <= options_.report_missed_frames)
+        continue;
+      const double d = cv::norm(p - old.seen_at), since = time_s - old.seen_time_s;
+      if (since <= options_.revive_max_s && d <= gate(since)) pairs.emplace_back(d, n, static_cast<int>(k));
+    }
+  }
+  std::sort(pairs.begin(), pairs.end());
+  std::vector<char> fresh_done(tracks_.size(), 0), lost_taken(lost_.size(), 0), live_taken(tracks_.size(), 0);
+  for (const auto& [d, n, c] : pairs) {
+    if (fresh_done[n] || (c < 0 ? lost_taken[-1 - c] : live_taken[c])) continue;
+    fresh_done[n] = 1;
+    Track& t = tracks_[n];
+    if (c < 0) {
+      const Lost& l = lost_[-1 - c];
+      lost_taken[-1 - c] = 1;
+      t.tip.id = l.id;
+      t.id_hits = l.hits;
+    } else {
+      // The old track ends here: its finger is the new one.
+      Track& old = tracks_[c];
+      live_taken[c] = 1;
+      t.tip.id = old.tip.id;
+      t.id_hits = old.hits + old.id_hits;
+    }
+  }
+  for (size_t k = lost_.size(); k-- > 0;)
+    if (lost_taken[k]) lost_.erase(lost_.begin() + static_cast<std::ptrdiff_t>(k));
+  for (size_t k = tracks_.size(); k-- > 0;)
+    if (live_taken[k]) tracks_.erase(tracks_.begin() + static_cast<std::ptrdiff_t>(k));
 }
 
 }  // namespace mt::track

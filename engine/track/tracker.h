@@ -38,6 +38,11 @@ struct TrackerOptions {
   double single_view_max_frames = 10; // ... and for at most this many frames in a row
   double min_separation_mm = 15;  // two fingertips' lowest points are further apart (a finger is ~16 mm thick): closer is one tip seen twice
   double min_stack_mm = 20;       // ... and one tip right above another (within min_separation sideways) is further up than this
+  double revive_max_s = 5;        // a new track takes the id of one lost at most this long ago nearby (0: off)
+  double revive_gate_mm = 20;     // ... lost this near its first position, plus
+  double revive_speed_mm_s = 100; // ... this much per second it was gone,
+  double revive_max_mm = 60;      // ... but never further than this
+  double revive_min_hits = 10;    // ... if the lost one was seen in 3D this many frames
   // Throws std::invalid_argument naming the first field out of its range.
   void Check() const;
 };
@@ -86,7 +91,21 @@ class FingertipTracker {
     int streak = 0;              // frames in a row it was measured in 3D
     bool confirmed = false;      // seen confirm_frames in a row, or by confirm_views cameras at once
     int single_view_frames = 0;  // in a row, followed along one camera's sight line
+    bool announced = false;      // reported once (its id settled)
+    int id_hits = 0;             // hits of the tracks its id was revived from (see revive_min_hits)
+    cv::Point3d seen_at;         // where it was last measured (3D or along a sight line)
+    double seen_time_s = 0;
   };
+  // A lost track whose id a new one may take (see revive_max_s).
+  struct Lost {
+    int id = 0, hits = 0;
+    cv::Point3d seen_at;
+    double seen_time_s = 0;
+  };
+  // A new track, reported for the first time, takes the id of the nearest
+  // track lost near where it appears (ended, or no longer reported).
+  void Revive(double time_s);
+  std::vector<Lost> lost_;
   // Whether a track measured this many frames in a row, by this many cameras now, is reported.
   bool Confirms(int frames_in_a_row, int views) const;
   TrackerOptions options_;

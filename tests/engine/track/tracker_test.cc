@@ -83,7 +83,68 @@ TEST(FingertipTracker, AFingerThatStopsWhileHiddenKeepsItsId) {
   EXPECT_EQ(StopWhileHidden({}).size(), 1u);
   TrackerOptions flying;
   flying.coast_decay = 1;
+  flying.revive_max_s = 0;  // (the id would come back by revival: AFingerFoundAgain...)
   EXPECT_EQ(StopWhileHidden(flying).size(), 2u);
+}
+
+// A finger seen for `seen` frames at (200, 80, 5), hidden for `hidden`
+// frames, then seen again `moved` mm further along x: the ids reported
+// before and after the gap. Another finger far away stays in view.
+std::pair<std::set<int>, std::set<int>> LostAndFound(TrackerOptions options, int seen, int hidden, double moved) {
+  FingertipTracker tracker(options);
+  std::set<int> before, after;
+  for (int f = 0; f < seen + hidden + 20; ++f) {
+    std::vector<stereo::Fingertip3d> m = {Tip(400, 200, 0, 90)};
+    if (f < seen) m.push_back(Tip(200, 80, 5, 90));
+    if (f >= seen + hidden) m.push_back(Tip(200 + moved, 80, 5, 90));
+    for (const auto& t : tracker.Update(f / 30.0, m))
+      if (t.position.x < 300 && (f < seen || f >= seen + hidden)) (f < seen ? before : after).insert(t.id);
+  }
+  return {before, after};
+}
+
+TEST(FingertipTracker, AFingerFoundAgainNearWhereItWasLostKeepsItsId) {
+  // Hidden 1.5 s (past max_missed_frames: its track ended), back 30 mm on.
+  const auto [before, after] = LostAndFound({}, 30, 45, 30);
+  ASSERT_EQ(before.size(), 1u);
+  EXPECT_EQ(after, before);
+  // Each limit of the revival, past it: a new id.
+  TrackerOptions off;
+  off.revive_max_s = 0;
+  auto [b0, a0] = LostAndFound(off, 30, 45, 30);
+  ASSERT_EQ(a0.size(), 1u);
+  EXPECT_NE(*a0.begin(), *b0.begin()) << "revival off";
+  auto [b1, a1] = LostAndFound({}, 30, 45, 90);  // 20 + 100 x 1.5 = 170, capped at 60 mm
+  EXPECT_NE(*a1.begin(), *b1.begin()) << "further than revive_max_mm";
+  auto [b2, a2] = LostAndFound({}, 30, 200, 10);  // 6.7 s
+  EXPECT_NE(*a2.begin(), *b2.begin()) << "gone longer than revive_max_s";
+  // Hidden 6 frames, reported again 7 frames (0.23 s) after it was last
+  // seen: the revival gate is 43 mm there, the gate of the track itself 20.
+  auto [b3, a3] = LostAndFound({}, 30, 6, 38);
+  EXPECT_EQ(a3, b3) << "a live track no longer reported, met outside its gate";
+  auto [b4, a4] = LostAndFound({}, 30, 6, 48);
+  EXPECT_NE(*a4.begin(), *b4.begin()) << "outside the revival gate at 0.1 s";
+  // A flash (seen 5 frames, under revive_min_hits) does not hand on its id.
+  auto [b5, a5] = LostAndFound({}, 5, 45, 10);
+  ASSERT_EQ(b5.size(), 1u);
+  EXPECT_NE(*a5.begin(), *b5.begin()) << "a ghost's id";
+}
+
+TEST(FingertipTracker, ALostIdGoesToTheNearestNewTrackOnly) {
+  // One finger lost; two appear, 10 and 25 mm from where it was: the nearer
+  // takes its id, the other a new one.
+  FingertipTracker tracker;
+  int lost_id = -1;
+  for (int f = 0; f < 30; ++f)
+    for (const auto& t : tracker.Update(f / 30.0, {Tip(200, 80, 5, 90)})) lost_id = t.id;
+  for (int f = 30; f < 75; ++f) tracker.Update(f / 30.0, {});
+  std::vector<TrackedTip> out;
+  for (int f = 75; f < 80; ++f) out = tracker.Update(f / 30.0, {Tip(225, 80, 5, 90), Tip(190, 80, 5, 90)});
+  ASSERT_EQ(out.size(), 2u);
+  for (const auto& t : out) {
+    if (t.position.x < 200) EXPECT_EQ(t.id, lost_id);
+    else EXPECT_NE(t.id, lost_id);
+  }
 }
 
 // The direction the cameras read can flip (a finger seen end on): it ranks
