@@ -461,6 +461,27 @@ std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, cons
   return fill;
 }
 
+void DropReflectionEnds(std::vector<Detection>& detections, const MirrorGeometry& geometry, const DetectorOptions& o) {
+  if (o.reflection_end_min_widths <= 0) return;
+  std::vector<char> drop(detections.size(), 0);
+  for (size_t i = 0; i < detections.size(); ++i)
+    for (const Detection& q : detections) {
+      const Detection& p = detections[i];
+      if (q.tip_px.y >= p.tip_px.y || q.score <= p.score) continue;
+      const double md = geometry.MirrorDirectionDegFast(q.tip_px) * CV_PI / 180, yaw = q.yaw_deg * CV_PI / 180;
+      const cv::Point2d m(std::sin(md), std::cos(md)), d(std::cos(yaw), std::sin(yaw));
+      const cv::Point2d r = 2 * d.dot(m) * m - d, v = p.tip_px - q.tip_px;
+      const double along = v.dot(r), across = std::abs(v.x * r.y - v.y * r.x);
+      if (along >= o.reflection_end_min_widths * q.width_px && along <= o.reflection_end_max_widths * q.width_px &&
+          across <= o.reflection_end_across_widths * q.width_px)
+        drop[i] = 1;
+    }
+  size_t n = 0;
+  for (size_t i = 0; i < detections.size(); ++i)
+    if (!drop[i]) detections[n++] = detections[i];
+  detections.resize(n);
+}
+
 void SkinMask(const cv::Mat& bgr, const DetectorOptions& o, cv::Mat& out) {
   CV_Assert(bgr.type() == CV_8UC3);
   out.create(bgr.size(), CV_8U);
@@ -1268,6 +1289,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     for (const auto& k : kept) near |= cv::norm(k.tip_px - d.tip_px) < 0.5 * std::max(k.width_px, d.width_px);
     if (!near) kept.push_back(d);
   }
+  if (geometry) DropReflectionEnds(kept, *geometry, options_);
   st.detections = std::move(kept);
   st.stage_ms[static_cast<int>(Stage::kTips)] = MsSince(t_tips);
 }

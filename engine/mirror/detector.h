@@ -178,6 +178,19 @@ std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, cons
 // runs along the edge it was found by. 0 when no row does.
 double EdgeSupport(const cv::Mat& mask, cv::Point origin, const EdgeLine& edge, int side, double tolerance_px);
 
+// A finger's reflection runs on below its tip, the finger mirrored about
+// the glass, and where it ends (its far end, or where the reflected hand
+// cuts it) it is round as well: two cameras' such ends can meet in a ghost
+// that the third camera cannot see. Drops each detection that lies down a
+// higher-scoring detection's reflection: reflection_end_min_widths to _max
+// of that one's widths along the reflection's axis, within
+// reflection_end_across_widths of it. The axis is the finger's direction
+// (knuckle to tip, the detection's yaw) mirrored about the mirror direction
+// m at the tip: along m the same, across it reversed. (A false tip up a
+// finger whose true tip lies below it scores lower than that one more often
+// than not.)
+void DropReflectionEnds(std::vector<Detection>& detections, const MirrorGeometry& geometry, const DetectorOptions& o);
+
 class CameraDetector {
  public:
   // geometry: the camera's calibration and the display; without it the 3D

@@ -144,5 +144,56 @@ TEST(CameraDetectorWindows, AnUprightEdgeBeyondTheDisplayIsTheSceneNotAHoveringF
   EXPECT_FALSE(HoverWindowAtBarEnd(g, hover, 20, o)) << "without hover-volume windows";
 }
 
+// A finger touching the glass, slanted (it points 40 deg off the line to the
+// camera and 45 deg down), as each camera of the default rig projects it: its
+// tip, and the far end of its reflection (the mirror image of a point 60 mm
+// up the finger). The reflection's end is dropped; it is kept when it scores
+// higher than the tip, when it lies off the reflection's axis, or when the
+// rule is off. A tip as far down the finger's own line (not mirrored) is
+// another finger's.
+TEST(DropReflectionEnds, ATipDownAnothersReflectionIsItsFarEnd) {
+  sim::Rig rig = sim::MakeRig(sim::RigOptions{});
+  for (const CameraModel& cam : rig.cameras) {
+    const MirrorGeometry g(cam, rig.display);
+    const cv::Point3d tip(260, 150, 0);
+    const cv::Vec3d c = cam.CenterInDisplay();
+    const double to_camera = std::atan2(c[1] - tip.y, c[0] - tip.x), yaw = to_camera + CV_PI + 40 * CV_PI / 180;
+    const cv::Point3d dir(std::cos(yaw) * std::cos(CV_PI / 4), std::sin(yaw) * std::cos(CV_PI / 4), -std::sin(CV_PI / 4));
+    const cv::Point3d up = tip - 60 * dir;
+    Detection q;
+    q.tip_px = cam.Project(tip);
+    const cv::Point2d k = cam.Project(up);
+    q.yaw_deg = std::atan2(q.tip_px.y - k.y, q.tip_px.x - k.x) * 180 / CV_PI;
+    q.width_px = 16 * g.PxPerMm(tip);
+    q.score = 0.8;
+    Detection end = q;
+    end.tip_px = cam.Project(cv::Point3d(up.x, up.y, -up.z));
+    end.score = 0.6;
+    const double widths = cv::norm(end.tip_px - q.tip_px) / q.width_px;
+    ASSERT_GT(widths, 2.5) << cam.name << ": the test's reflection must be long enough";
+    ASSERT_LT(widths, 8) << cam.name;
+    auto kept = [&](std::vector<Detection> d, DetectorOptions o = {}) {
+      DropReflectionEnds(d, g, o);
+      return d.size();
+    };
+    EXPECT_EQ(kept({q, end}), 1u) << cam.name;
+    EXPECT_EQ(kept({end, q}), 1u) << cam.name << " (in either order)";
+    DetectorOptions off;
+    off.reflection_end_min_widths = 0;
+    EXPECT_EQ(kept({q, end}, off), 2u) << cam.name;
+    Detection strong = end;
+    strong.score = 0.9;
+    EXPECT_EQ(kept({q, strong}), 2u) << cam.name << ": the lower one scores higher";
+    Detection beside = end;
+    const cv::Point2d axis = (end.tip_px - q.tip_px) / cv::norm(end.tip_px - q.tip_px);
+    beside.tip_px += 0.6 * q.width_px * cv::Point2d(-axis.y, axis.x);
+    EXPECT_EQ(kept({q, beside}), 2u) << cam.name << ": 0.6 widths off the axis";
+    Detection on_line = q;
+    on_line.score = 0.6;
+    on_line.tip_px = q.tip_px + (q.tip_px - k) / cv::norm(q.tip_px - k) * cv::norm(end.tip_px - q.tip_px);
+    EXPECT_EQ(kept({q, on_line}), 2u) << cam.name << ": down the finger's own line, unmirrored";
+  }
+}
+
 }  // namespace
 }  // namespace mt::mirror
