@@ -110,13 +110,13 @@ inline cv::v_int32x4 LoadGradient(const int16_t* g, cv::v_int32x4) { return cv::
 // 16-bit product (2 ax) tg22. (ax = ay = 0 has magnitude 0, never above low.)
 template <class T>
 void SuppressRow(const T* p, const T* c, const T* n, const int16_t* xr, const int16_t* yr, int w, int low, int high,
-                 int tg22, uint8_t* m, std::vector<uint8_t*>& stack) {
+                 int tg22, uint8_t* m, uint8_t**& stack) {
   constexpr bool kNarrow = std::is_same_v<T, int16_t>;
   constexpr int kShift = 15;
   auto keep = [&](int x, bool strong) {
     if (strong) {
       m[x] = 2;
-      stack.push_back(m + x);
+      *stack++ = m + x;
     } else {
       m[x] = 0;
     }
@@ -187,7 +187,7 @@ void SuppressRow(const T* p, const T* c, const T* n, const int16_t* xr, const in
 // side) and suppression into the map (one border all round).
 template <class T>
 void Suppress(const cv::Mat& dx, const cv::Mat& dy, bool l2, int low, int high, std::vector<T>& rows_buffer,
-              std::vector<uint8_t>& map, std::vector<uint8_t*>& stack) {
+              std::vector<uint8_t>& map, uint8_t**& stack) {
   const int w = dx.cols, h = dx.rows;
   const std::ptrdiff_t ms = w + 2;
   rows_buffer.assign(static_cast<size_t>(3 * ms), 0);
@@ -243,24 +243,35 @@ void Canny16(const cv::Mat& dx, const cv::Mat& dy, cv::Mat& edges, double low_t,
   s.map.resize(static_cast<size_t>(ms * (h + 2)));
   std::memset(s.map.data(), 1, static_cast<size_t>(ms));
   std::memset(s.map.data() + ms * (h + 1), 1, static_cast<size_t>(ms));
-  s.stack.clear();
+  // The stack in a buffer indexed by a local pointer: a pixel goes on it
+  // once at most (its map entry becomes 2 as it does), so it never outgrows
+  // the image, and the map's 8-bit stores (which may alias anything) do not
+  // make the compiler reload a vector's ends after each one.
+  const size_t most = static_cast<size_t>(w) * static_cast<size_t>(h) + 1;
+  if (s.stack.size() < most) s.stack.resize(most);
+  uint8_t** const bottom = s.stack.data();
+  uint8_t** top = bottom;
   if (!l2 && low >= 0 && max_abs_gradient <= 16383)  // L1 magnitudes of at most 32766: in 16 bits
-    Suppress<int16_t>(dx, dy, false, std::min(low, 32767), std::min(high, 32767), s.magnitude16, s.map, s.stack);
+    Suppress<int16_t>(dx, dy, false, std::min(low, 32767), std::min(high, 32767), s.magnitude16, s.map, top);
   else
-    Suppress<int32_t>(dx, dy, l2, low, high, s.magnitude, s.map, s.stack);
+    Suppress<int32_t>(dx, dy, l2, low, high, s.magnitude, s.map, top);
   // Hysteresis: every candidate 8-connected to an edge pixel is one.
   const std::ptrdiff_t around[8] = {-1, 1, -ms - 1, -ms, -ms + 1, ms - 1, ms, ms + 1};
-  while (!s.stack.empty()) {
-    uint8_t* q = s.stack.back();
-    s.stack.pop_back();
+  while (top != bottom) {
+    uint8_t* q = *--top;
     for (std::ptrdiff_t o : around)
-      if (!q[o]) q[o] = 2, s.stack.push_back(q + o);
+      if (!q[o]) q[o] = 2, *top++ = q + o;
   }
   edges.create(h, w, CV_8U);
   for (int y = 0; y < h; ++y) {
     const uint8_t* m = s.map.data() + ms * (y + 1) + 1;
     uint8_t* e = edges.ptr<uint8_t>(y);
-    for (int x = 0; x < w; ++x) e[x] = m[x] == 2 ? 255 : 0;
+    int x = 0;
+#if CV_SIMD128
+    const cv::v_uint8x16 two = cv::v_setall_u8(2);
+    for (; x + 16 <= w; x += 16) cv::v_store(e + x, cv::v_load(m + x) == two);
+#endif
+    for (; x < w; ++x) e[x] = m[x] == 2 ? 255 : 0;
   }
 }
 

@@ -30,7 +30,7 @@ struct CannyScratch {
   std::vector<int32_t> magnitude;  // three rows, one spare column each side
   std::vector<int16_t> magnitude16;  // the same in 16 bits (L1 of small gradients)
   std::vector<uint8_t> map;        // 0 maybe an edge, 1 not, 2 an edge; one border all round
-  std::vector<uint8_t*> stack;     // edge pixels whose neighbours are still to be looked at
+  std::vector<uint8_t*> stack;     // edge pixels whose neighbours are still to be looked at (sized to the image once)
 };
 
 // cv::Canny(dx, dy, edges, low, high, l2) of 16-bit gradients (outside the
