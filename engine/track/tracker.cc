@@ -284,7 +284,11 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
 }
 
 void FingertipTracker::Revive(double time_s) {
-  std::erase_if(lost_, [&](const Lost& l) { return time_s - l.seen_time_s > options_.revive_max_s; });
+  // (A lost track "seen" after now: time went back, a seek. Forgotten.)
+  std::erase_if(lost_, [&](const Lost& l) {
+    const double since = time_s - l.seen_time_s;
+    return since > options_.revive_max_s || since < 0;
+  });
   std::vector<size_t> fresh;  // tracks reported for the first time now
   for (size_t n = 0; n < tracks_.size(); ++n)
     if (tracks_[n].confirmed && !tracks_[n].announced) fresh.push_back(n);
@@ -308,7 +312,7 @@ void FingertipTracker::Revive(double time_s) {
           old.tip.missed_frames <= options_.report_missed_frames)
         continue;
       const double d = cv::norm(p - old.seen_at), since = time_s - old.seen_time_s;
-      if (since <= options_.revive_max_s && d <= gate(since)) pairs.emplace_back(d, n, static_cast<int>(k));
+      if (since >= 0 && since <= options_.revive_max_s && d <= gate(since)) pairs.emplace_back(d, n, static_cast<int>(k));
     }
   }
   std::sort(pairs.begin(), pairs.end());

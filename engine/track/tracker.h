@@ -7,7 +7,10 @@
 // and touch/hover from the height above the glass with hysteresis so a touch
 // does not flicker. A new track is reported once seen in frames in a row or
 // by three cameras at once; two tips closer than a finger's thickness (or
-// one right above another) are one.
+// one right above another) are one. A finger lost for longer than a gap is
+// bridged (hidden from all but one camera) and found again near where it
+// was keeps its id: a new track, when first reported, takes the id of the
+// nearest track lost there within a few seconds.
 
 #include <optional>
 #include <span>

@@ -147,6 +147,25 @@ TEST(FingertipTracker, ALostIdGoesToTheNearestNewTrackOnly) {
   }
 }
 
+// Played back from the start again (a seek): a track lost "later" is no
+// candidate for the tips of earlier frames.
+TEST(FingertipTracker, ALostIdIsForgottenWhenTimeGoesBack) {
+  FingertipTracker tracker;
+  int lost_id = -1;
+  for (int f = 100; f < 130; ++f)
+    for (const auto& t : tracker.Update(f / 30.0, {Tip(200, 80, 5, 90)})) lost_id = t.id;
+  for (int f = 130; f < 175; ++f) tracker.Update(f / 30.0, {});
+  std::vector<TrackedTip> out;
+  for (int f = 0; f < 3; ++f) out = tracker.Update(f / 30.0, {Tip(205, 80, 5, 90)});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_NE(out[0].id, lost_id);
+  // ... nor once the playback has come round to just after it again.
+  for (int f = 3; f < 40; ++f) tracker.Update(f / 30.0, {});
+  for (int f = 131; f < 134; ++f) out = tracker.Update(f / 30.0, {Tip(205, 80, 5, 90)});
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_NE(out[0].id, lost_id);
+}
+
 // The direction the cameras read can flip (a finger seen end on): it ranks
 // candidates but does not veto the only one.
 TEST(FingertipTracker, AFlippedDirectionDoesNotBreakTheTrack) {
