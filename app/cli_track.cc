@@ -166,6 +166,10 @@ int RunEval(const TrackArgs& a) {
                       {"id_switches", s.id_switches},
                       {"id_switches_per_minute", s.IdSwitchesPerMinute()},
                       {"timing", Timing(r)}};
+  // Each switch, for a look at the frames where it happened.
+  nlohmann::json events = nlohmann::json::array();
+  for (const auto& e : s.switches) events.push_back({{"frame", e.frame}, {"truth_id", e.truth_id}, {"from", e.from}, {"to", e.to}});
+  j["id_switch_events"] = events;
   if (a.oracle_noise_px >= 0) j["oracle_views_noise_px"] = a.oracle_noise_px;
   PrintSummary(j);
   return 0;

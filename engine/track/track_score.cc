@@ -32,7 +32,10 @@ void TrackScorer::Add(int frame, double frame_seconds, const std::vector<Tracked
       score_.touch_right += tracks[best].touching == (g.z_mm <= touch_mm_);
     }
     auto it = last_track_.find(g.id);
-    if (it != last_track_.end() && it->second != tracks[best].id) ++score_.id_switches;
+    if (it != last_track_.end() && it->second != tracks[best].id) {
+      ++score_.id_switches;
+      score_.switches.push_back({frame, g.id, it->second, tracks[best].id});
+    }
     last_track_[g.id] = tracks[best].id;
   }
   // Reports matched to no truth that needs two views may still be real tips

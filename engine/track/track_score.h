@@ -4,6 +4,7 @@
 // match_mm; recall, precision, 3D RMS of the matches, touch/hover right away
 // from the threshold (|z - touch| > margin), id switches.
 
+#include <cmath>
 #include <map>
 #include <vector>
 
@@ -12,11 +13,18 @@
 
 namespace mt::track {
 
+// Where a ground-truth tip's track id changed: in `frame` it was matched to
+// track `to`, last time (any earlier frame) to track `from`.
+struct IdSwitch {
+  int frame = 0, truth_id = 0, from = 0, to = 0;
+};
+
 struct TrackScore {
   int truths = 0, matched = 0, reported = 0;
   double sum_sq_mm = 0;
   int touch_scored = 0, touch_right = 0;
   int id_switches = 0;
+  std::vector<IdSwitch> switches;  // each of them
   double seconds = 0;
   double Recall() const { return truths ? double(matched) / truths : 1.0; }
   double Precision() const { return reported ? double(matched) / reported : 1.0; }

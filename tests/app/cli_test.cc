@@ -428,6 +428,7 @@ void ExpectEvalOfSimulated(const std::string& name, const std::string& simulate_
   EXPECT_LE(j["rms_3d_mm"].get<double>(), floors.rms_3d_mm);
   EXPECT_GE(j["touch_accuracy"].get<double>(), floors.touch_accuracy);
   EXPECT_LE(j["id_switches"].get<int>(), floors.id_switches);
+  EXPECT_EQ(j["id_switch_events"].size(), j["id_switches"].get<size_t>()) << "each switch named";
 }
 
 TEST(CliEval, TheWholeTrackerOnThreeHandsHoldsItsMeasuredLevel) {

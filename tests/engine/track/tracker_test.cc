@@ -1,5 +1,6 @@
 // The fingertip tracker on constructed measurements.
 #include "engine/track/tracker.h"
+#include "engine/track/track_score.h"
 
 #include <set>
 
@@ -164,6 +165,40 @@ TEST(FingertipTracker, ALostIdIsForgottenWhenTimeGoesBack) {
   for (int f = 131; f < 134; ++f) out = tracker.Update(f / 30.0, {Tip(205, 80, 5, 90)});
   ASSERT_EQ(out.size(), 1u);
   EXPECT_NE(out[0].id, lost_id);
+}
+
+// The scorer names each id switch: the frame, the ground-truth tip, and the
+// track ids before and after (also across frames where it was not matched).
+TEST(TrackScorer, NamesEachIdSwitch) {
+  std::vector<GroundTruthTipRow> truth;
+  std::vector<GroundTruthViewRow> views;
+  for (int f = 0; f < 6; ++f) {
+    truth.push_back({f, 7, 100, 50, 0, 90, 45, true});
+    for (const char* c : {"cam0", "cam1"}) views.push_back({f, c, 7, 10, 10, false});
+  }
+  TrackScorer scorer(truth, views);
+  auto at = [](int id, double x) {
+    TrackedTip t;
+    t.id = id;
+    t.position = {x, 50, 0};
+    return t;
+  };
+  scorer.Add(0, 1 / 30.0, {at(1, 100)});
+  scorer.Add(1, 1 / 30.0, {at(1, 101)});
+  scorer.Add(2, 1 / 30.0, {});             // missed: no switch yet
+  scorer.Add(3, 1 / 30.0, {at(4, 100)});   // 1 -> 4
+  scorer.Add(4, 1 / 30.0, {at(4, 100), at(5, 130)});
+  scorer.Add(5, 1 / 30.0, {at(5, 102)});   // 4 -> 5
+  const TrackScore& s = scorer.score();
+  EXPECT_EQ(s.id_switches, 2);
+  ASSERT_EQ(s.switches.size(), 2u);
+  EXPECT_EQ(s.switches[0].frame, 3);
+  EXPECT_EQ(s.switches[0].truth_id, 7);
+  EXPECT_EQ(s.switches[0].from, 1);
+  EXPECT_EQ(s.switches[0].to, 4);
+  EXPECT_EQ(s.switches[1].frame, 5);
+  EXPECT_EQ(s.switches[1].from, 4);
+  EXPECT_EQ(s.switches[1].to, 5);
 }
 
 // The direction the cameras read can flip (a finger seen end on): it ranks
