@@ -131,14 +131,21 @@ TEST(FingertipTracker, AFingerFoundAgainNearWhereItWasLostKeepsItsId) {
   EXPECT_NE(*a5.begin(), *b5.begin()) << "a ghost's id";
 }
 
+// A finger at (200, 80, 5) seen from frame `from` for 30 frames, then lost
+// for 45 (its track ends): its id.
+int SeenThenLost(FingertipTracker& tracker, int from) {
+  int id = -1;
+  for (int f = from; f < from + 30; ++f)
+    for (const auto& t : tracker.Update(f / 30.0, {Tip(200, 80, 5, 90)})) id = t.id;
+  for (int f = from + 30; f < from + 75; ++f) tracker.Update(f / 30.0, {});
+  return id;
+}
+
 TEST(FingertipTracker, ALostIdGoesToTheNearestNewTrackOnly) {
   // One finger lost; two appear, 10 and 25 mm from where it was: the nearer
   // takes its id, the other a new one.
   FingertipTracker tracker;
-  int lost_id = -1;
-  for (int f = 0; f < 30; ++f)
-    for (const auto& t : tracker.Update(f / 30.0, {Tip(200, 80, 5, 90)})) lost_id = t.id;
-  for (int f = 30; f < 75; ++f) tracker.Update(f / 30.0, {});
+  const int lost_id = SeenThenLost(tracker, 0);
   std::vector<TrackedTip> out;
   for (int f = 75; f < 80; ++f) out = tracker.Update(f / 30.0, {Tip(225, 80, 5, 90), Tip(190, 80, 5, 90)});
   ASSERT_EQ(out.size(), 2u);
@@ -152,10 +159,7 @@ TEST(FingertipTracker, ALostIdGoesToTheNearestNewTrackOnly) {
 // candidate for the tips of earlier frames.
 TEST(FingertipTracker, ALostIdIsForgottenWhenTimeGoesBack) {
   FingertipTracker tracker;
-  int lost_id = -1;
-  for (int f = 100; f < 130; ++f)
-    for (const auto& t : tracker.Update(f / 30.0, {Tip(200, 80, 5, 90)})) lost_id = t.id;
-  for (int f = 130; f < 175; ++f) tracker.Update(f / 30.0, {});
+  const int lost_id = SeenThenLost(tracker, 100);
   std::vector<TrackedTip> out;
   for (int f = 0; f < 3; ++f) out = tracker.Update(f / 30.0, {Tip(205, 80, 5, 90)});
   ASSERT_EQ(out.size(), 1u);
