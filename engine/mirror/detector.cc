@@ -464,18 +464,21 @@ std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, cons
 void DropReflectionEnds(std::vector<Detection>& detections, const MirrorGeometry& geometry, const DetectorOptions& o) {
   if (o.reflection_end_min_widths <= 0) return;
   std::vector<char> drop(detections.size(), 0);
-  for (size_t i = 0; i < detections.size(); ++i)
-    for (const Detection& q : detections) {
+  for (const Detection& q : detections) {
+    // q's reflection axis, once for every tip below it.
+    const double md = geometry.MirrorDirectionDegFast(q.tip_px) * CV_PI / 180, yaw = q.yaw_deg * CV_PI / 180;
+    const cv::Point2d m(std::sin(md), std::cos(md)), d(std::cos(yaw), std::sin(yaw));
+    const cv::Point2d r = 2 * d.dot(m) * m - d;
+    const double from = o.reflection_end_min_widths * q.width_px, to = o.reflection_end_max_widths * q.width_px;
+    const double off = o.reflection_end_across_widths * q.width_px;
+    for (size_t i = 0; i < detections.size(); ++i) {
       const Detection& p = detections[i];
       if (q.tip_px.y >= p.tip_px.y || q.score <= p.score) continue;
-      const double md = geometry.MirrorDirectionDegFast(q.tip_px) * CV_PI / 180, yaw = q.yaw_deg * CV_PI / 180;
-      const cv::Point2d m(std::sin(md), std::cos(md)), d(std::cos(yaw), std::sin(yaw));
-      const cv::Point2d r = 2 * d.dot(m) * m - d, v = p.tip_px - q.tip_px;
+      const cv::Point2d v = p.tip_px - q.tip_px;
       const double along = v.dot(r), across = std::abs(v.x * r.y - v.y * r.x);
-      if (along >= o.reflection_end_min_widths * q.width_px && along <= o.reflection_end_max_widths * q.width_px &&
-          across <= o.reflection_end_across_widths * q.width_px)
-        drop[i] = 1;
+      if (along >= from && along <= to && across <= off) drop[i] = 1;
     }
+  }
   size_t n = 0;
   for (size_t i = 0; i < detections.size(); ++i)
     if (!drop[i]) detections[n++] = detections[i];
