@@ -392,10 +392,12 @@ cv::Point AreaSeed(const EdgeLine& left, const EdgeLine& right, double y_end, do
   return {cvRound(0.5 * (left.X(ys) + right.X(ys))), cvRound(ys)};
 }
 
-int CountValue(const cv::Mat& mask, int row, int value) {
+// Pixels of `value` in a row of the area (columns x0..x1-1; all by default).
+int CountValue(const cv::Mat& mask, int row, int value, int x0 = 0, int x1 = -1) {
   const uint8_t* m = mask.ptr<uint8_t>(row + 1) + 1;
+  if (x1 < 0) x1 = mask.cols - 2;
   int n = 0;
-  for (int x = 0; x + 2 < mask.cols; ++x) n += m[x] == value;
+  for (int x = x0; x < x1; ++x) n += m[x] == value;
   return n;
 }
 
@@ -453,6 +455,13 @@ std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, cons
   const int cap_row = std::max(box.y, bottom_row - std::max(1, cvRound(0.1 * width_px)));
   fill.cap_fraction = CountValue(mask, cap_row, 255) / std::max(1.0, width_px - 2);
   fill.width_fraction = CountValue(mask, seed.y, 255) / std::max(1.0, width_px - 2);
+  // The corridor can be wider than the area in it (its edges the finger's
+  // and another's): the end is measured against the area's own widest row
+  // too, a tenth of that width above its lowest row.
+  int widest = 1;
+  for (int r = box.y; r <= bottom_row; ++r) widest = std::max(widest, CountValue(mask, r, 255, box.x, box.x + box.width));
+  const int own_cap_row = std::max(box.y, bottom_row - std::max(1, cvRound(0.1 * widest)));
+  fill.cap_of_widest = static_cast<double>(CountValue(mask, own_cap_row, 255, box.x, box.x + box.width)) / widest;
   // At a waist the tip is the waist row's middle; else the step below.
   const int col = std::clamp(cvRound(sum_x / n), 0, roi.width - 1);
   const double y_step = waist ? bottom_row + 0.5 : dy.empty() ? bottom_row + 1.0 : StepBelow(dy, bottom_row, col);
@@ -1217,7 +1226,9 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     st.roi_fill.back() = fill->mask;
     st.roi_bottom.back() = fill->bottom;
     outcome = WindowOutcome::kFlatEnd;
-    if (fill->cap_fraction > options_.max_cap_fraction || fill->cap_fraction < options_.min_cap_fraction) continue;
+    if (fill->cap_fraction > options_.max_cap_fraction || fill->cap_fraction < options_.min_cap_fraction ||
+        fill->cap_of_widest > options_.max_cap_of_widest)
+      continue;
     // A rounded end's lowest point lies between the edges; a corner where
     // one edge meets a background band lies on that edge.
     const double inset = std::min(fill->bottom.x - left.X(fill->bottom.y), right.X(fill->bottom.y) - fill->bottom.x);

@@ -165,6 +165,7 @@ struct Fill {
   cv::Point2d bottom;         // full resolution: mean column of the lowest row; the brightness step below it (sub-pixel)
   double width_fraction = 0;  // of the corridor's width, at the seed row
   double cap_fraction = 0;    // of the corridor's width, a tenth of the width above the lowest row (round end: small)
+  double cap_of_widest = 0;   // of the area's widest row, a tenth of that width above the lowest row (round: about 0.6, flat: 1)
   cv::Mat mask;               // CV_8U, window size, 255 inside
 };
 // why (optional): set to kNoSeed, kSmallArea or kNoEnd when it returns nullopt.

@@ -49,6 +49,7 @@ TEST(FillFinger, CrossesTheBandItHidesAndEndsAtTheRoundedEnd) {
   EXPECT_NEAR(fill->bottom.y, 90.5, 0.5);  // between row 90 (finger) and 91 (background)
   EXPECT_GT(fill->width_fraction, 0.8);
   EXPECT_LT(fill->cap_fraction, 0.6);    // round: narrow just above its lowest point
+  EXPECT_LT(fill->cap_of_widest, 0.7);   // ... of its own width too
   EXPECT_GT(fill->cap_fraction, DetectorOptions{}.min_cap_fraction);  // ... but not a point
 }
 
@@ -62,6 +63,33 @@ TEST(FillFinger, AFlatEndedBandIsNotARoundedEnd) {
   ASSERT_TRUE(fill);
   EXPECT_NEAR(fill->bottom.y, 70.5, 0.5);
   EXPECT_GT(fill->cap_fraction, 0.85);  // the detector's default max_cap_fraction
+}
+
+TEST(FillFinger, AnUprightNarrowerThanItsCorridorEndsFlat) {
+  // A post 17 px wide in a 25 px corridor (its edges the post's and some
+  // other's), its lower end cut straight by a band behind: against the
+  // corridor its end looks narrow, against its own width it is flat.
+  Window w;
+  cv::rectangle(w.image, cv::Point(42, 0), cv::Point(58, 70), cv::Scalar(60, 90, 130), cv::FILLED);
+  w.Finish();
+  auto fill = FillFinger(w.image, w.edges, w.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25,
+                         6);
+  ASSERT_TRUE(fill);
+  EXPECT_NEAR(fill->bottom.y, 70.5, 0.5);
+  EXPECT_LT(fill->cap_fraction, DetectorOptions{}.max_cap_fraction);  // the corridor's test takes it for round
+  EXPECT_GT(fill->cap_fraction, DetectorOptions{}.min_cap_fraction);
+  EXPECT_GT(fill->cap_of_widest, DetectorOptions{}.max_cap_of_widest);
+  EXPECT_NEAR(fill->cap_of_widest, 1.0, 1e-9);
+  // A rounded finger of the same width in the same corridor stays round.
+  Window f;
+  cv::rectangle(f.image, cv::Point(42, 0), cv::Point(58, 62), cv::Scalar(60, 90, 130), cv::FILLED);
+  cv::circle(f.image, cv::Point(50, 62), 8, cv::Scalar(60, 90, 130), cv::FILLED, cv::LINE_8);
+  f.Finish();
+  auto round = FillFinger(f.image, f.edges, f.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60,
+                          25, 6);
+  ASSERT_TRUE(round);
+  EXPECT_NEAR(round->bottom.y, 70.5, 0.5);
+  EXPECT_LT(round->cap_of_widest, DetectorOptions{}.max_cap_of_widest);
 }
 
 TEST(FillFinger, ASlantedCutIsNotARoundedEnd) {
