@@ -27,6 +27,13 @@ struct Window {
   }
 };
 
+// The tip finder over the whole window, in the corridor x = 37.5..62.5 (25
+// px wide) whose edges end at row 60.
+std::optional<Fill> FillCorridor(const Window& w, WindowOutcome* why = nullptr) {
+  return FillFinger(w.image, w.edges, w.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25, 6,
+                    cv::Mat(), 0, why);
+}
+
 // A vertical finger of radius 12 px, axis x = 50, its rounded end's lowest
 // point at y = 90, in front of a brighter horizontal band (rows 40-55).
 Window FingerOverBand() {
@@ -42,8 +49,7 @@ TEST(FillFinger, CrossesTheBandItHidesAndEndsAtTheRoundedEnd) {
   Window w = FingerOverBand();
   // The low-resolution edges end near the band (where their contrast
   // changed); the area grows on down to the true end.
-  auto fill = FillFinger(w.image, w.edges, w.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25,
-                         6);
+  auto fill = FillCorridor(w);
   ASSERT_TRUE(fill);
   EXPECT_NEAR(fill->bottom.x, 50, 1.0);
   EXPECT_NEAR(fill->bottom.y, 90.5, 0.5);  // between row 90 (finger) and 91 (background)
@@ -58,8 +64,7 @@ TEST(FillFinger, AFlatEndedBandIsNotARoundedEnd) {
   Window w;
   cv::rectangle(w.image, cv::Point(0, 30), cv::Point(99, 70), cv::Scalar(150, 120, 90), cv::FILLED);
   w.Finish();
-  auto fill = FillFinger(w.image, w.edges, w.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25,
-                         6);
+  auto fill = FillCorridor(w);
   ASSERT_TRUE(fill);
   EXPECT_NEAR(fill->bottom.y, 70.5, 0.5);
   EXPECT_GT(fill->cap_fraction, 0.85);  // the detector's default max_cap_fraction
@@ -72,8 +77,7 @@ TEST(FillFinger, AnUprightNarrowerThanItsCorridorEndsFlat) {
   Window w;
   cv::rectangle(w.image, cv::Point(42, 0), cv::Point(58, 70), cv::Scalar(60, 90, 130), cv::FILLED);
   w.Finish();
-  auto fill = FillFinger(w.image, w.edges, w.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25,
-                         6);
+  auto fill = FillCorridor(w);
   ASSERT_TRUE(fill);
   EXPECT_NEAR(fill->bottom.y, 70.5, 0.5);
   EXPECT_LT(fill->cap_fraction, DetectorOptions{}.max_cap_fraction);  // the corridor's test takes it for round
@@ -85,8 +89,7 @@ TEST(FillFinger, AnUprightNarrowerThanItsCorridorEndsFlat) {
   cv::rectangle(f.image, cv::Point(42, 0), cv::Point(58, 62), cv::Scalar(60, 90, 130), cv::FILLED);
   cv::circle(f.image, cv::Point(50, 62), 8, cv::Scalar(60, 90, 130), cv::FILLED, cv::LINE_8);
   f.Finish();
-  auto round = FillFinger(f.image, f.edges, f.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60,
-                          25, 6);
+  auto round = FillCorridor(f);
   ASSERT_TRUE(round);
   EXPECT_NEAR(round->bottom.y, 70.5, 0.5);
   EXPECT_LT(round->cap_of_widest, DetectorOptions{}.max_cap_of_widest);
@@ -100,8 +103,7 @@ TEST(FillFinger, ASlantedCutIsNotARoundedEnd) {
   const std::vector<cv::Point> band = {{0, 30}, {99, 30}, {99, 100}, {0, 50}};
   cv::fillConvexPoly(w.image, band, cv::Scalar(150, 120, 90));
   w.Finish();
-  auto fill = FillFinger(w.image, w.edges, w.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25,
-                         6);
+  auto fill = FillCorridor(w);
   ASSERT_TRUE(fill);
   EXPECT_NEAR(fill->bottom.x, 61, 1.5);  // the corner at the lower end of the slant
   EXPECT_LT(fill->cap_fraction, DetectorOptions{}.min_cap_fraction);
@@ -114,14 +116,12 @@ TEST(FillFinger, NoEndInsideTheWindowIsNoTip) {
   cv::rectangle(w.image, cv::Point(38, 0), cv::Point(62, 119), cv::Scalar(60, 70, 160), cv::FILLED);
   w.Finish();
   WindowOutcome why = WindowOutcome::kTip;
-  EXPECT_FALSE(FillFinger(w.image, w.edges, w.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60,
-                          25, 6, cv::Mat(), 0, &why));
+  EXPECT_FALSE(FillCorridor(w, &why));
   EXPECT_EQ(why, WindowOutcome::kNoEnd);
   // Seeded on an edge (a vertical Canny line through the seed): no area at all.
   w.edges.col(50).setTo(255);
   why = WindowOutcome::kTip;
-  EXPECT_FALSE(FillFinger(w.image, w.edges, w.dy, cv::Rect(0, 0, 100, 120), Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60,
-                          25, 6, cv::Mat(), 0, &why));
+  EXPECT_FALSE(FillCorridor(w, &why));
   EXPECT_EQ(why, WindowOutcome::kNoSeed);
   // A finger of 3 px between edges 25 px apart: its area is too small.
   Window thin;
