@@ -65,8 +65,9 @@ TEST(CameraDetector, DISABLED_FindsSimulatedFingertips) {
 }
 
 // What the pipeline does reach today, as a floor that catches a regression:
-// on the default simulated session recall 0.957, precision 0.72, median
-// 0.98 px (1.10 px before the tip was taken at the rounded end's extreme
+// on the default simulated session recall 0.947, precision 0.77, median
+// 0.99 px (0.952, 0.72 before an end as wide as the area's own widest row
+// was taken for flat: round 16; 1.10 px before the tip was taken at the rounded end's extreme
 // along the mirror direction rather than down the image; 0.95, 0.68 before a
 // round end whose skin runs on beyond twice the finger's width, a fist's or
 // a palm's, was dropped; 0.90, 0.79 before lone edges whose ray passes over the display
@@ -84,7 +85,7 @@ TEST(CameraDetector, HoldsItsMeasuredAccuracyOnTheDefaultSession) {
   DetectionScore s = RunSession(session, false);
   std::printf("recall %.3f precision %.3f median %.2f px\n", s.Recall(), s.Precision(), s.MedianErrorPx());
   EXPECT_GE(s.Recall(), 0.93);
-  EXPECT_GE(s.Precision(), 0.70);
+  EXPECT_GE(s.Precision(), 0.75);
   EXPECT_LE(s.MedianErrorPx(), 1.05);
 }
 
