@@ -142,6 +142,35 @@ std::vector<Cup> FindCups(const cv::Mat& edges, int k, double rise) {
 
 }  // namespace
 
+bool RoundEndUnder(const cv::Mat& edges, const cv::Point2d& bottom, double width_px, double rise) {
+  // FindCups' test, asked only of the curve points near `bottom`: the curve
+  // within k steps of them lies within k pixels, so the contours of a box
+  // that much larger than those points are all it needs (a window's whole
+  // map cost 10% of the detector's time).
+  const int k = std::max(3, cvRound(width_px)), near = 3;
+  const cv::Point b(cvRound(bottom.x), cvRound(bottom.y));
+  const cv::Rect box = cv::Rect(b.x - k - near - 1, b.y - k - near - 1, 2 * (k + near + 1) + 1, k + 2 * near + 3) &
+                       cv::Rect(0, 0, edges.cols, edges.rows);
+  if (box.area() == 0) return false;
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(edges(box), contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE, box.tl());
+  for (const auto& c : contours) {
+    const int n = static_cast<int>(c.size());
+    if (n < 2 * k + 1) continue;
+    auto at = [&](int i) { return c[((i % n) + n) % n]; };
+    for (int i = 0; i < n; ++i) {
+      if (std::abs(c[i].x - b.x) > near || std::abs(c[i].y - b.y) > near) continue;
+      const int y = c[i].y;
+      bool lowest = true;
+      for (int j = 1; j <= k && lowest; ++j) lowest = at(i + j).y <= y && at(i - j).y <= y;
+      if (!lowest) continue;
+      const cv::Point l = at(i - k), r = at(i + k);
+      if (y - l.y >= rise * width_px && y - r.y >= rise * width_px && (l.x - c[i].x) * (r.x - c[i].x) < 0) return true;
+    }
+  }
+  return false;
+}
+
 namespace {
 
 // The mask FillFinger works in: floodFill's, one pixel larger all round.
@@ -462,6 +491,7 @@ std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, cons
   for (int r = box.y; r <= bottom_row; ++r) widest = std::max(widest, CountValue(mask, r, 255, box.x, box.x + box.width));
   const int own_cap_row = std::max(box.y, bottom_row - std::max(1, cvRound(0.1 * widest)));
   fill.cap_of_widest = static_cast<double>(CountValue(mask, own_cap_row, 255, box.x, box.x + box.width)) / widest;
+  fill.widest_px = widest;
   // At a waist the tip is the waist row's middle; else the step below.
   const int col = std::clamp(cvRound(sum_x / n), 0, roi.width - 1);
   const double y_step = waist ? bottom_row + 0.5 : dy.empty() ? bottom_row + 1.0 : StepBelow(dy, bottom_row, col);
@@ -1226,8 +1256,16 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     st.roi_fill.back() = fill->mask;
     st.roi_bottom.back() = fill->bottom;
     outcome = WindowOutcome::kFlatEnd;
-    if (fill->cap_fraction > options_.max_cap_fraction || fill->cap_fraction < options_.min_cap_fraction ||
-        fill->cap_of_widest > options_.max_cap_of_widest)
+    if (fill->cap_fraction < options_.min_cap_fraction) continue;
+    // An end that looks flat may be the corridor's, not the finger's: a
+    // corridor narrower than the finger (a guessed other edge, a slanted
+    // one) clips the area to a strip, which then fills the corridor, and the
+    // strip's end is its cut through the rounded end. The window's edges
+    // still show that rounded end under the area's lowest point.
+    const bool flat = fill->cap_fraction > options_.max_cap_fraction || fill->cap_of_widest > options_.max_cap_of_widest;
+    const bool clipped = fill->widest_px >= 0.8 * width_px;
+    if (flat && !(options_.flat_cup_rise > 0 && clipped &&
+                  RoundEndUnder(edges, fill->bottom - cv::Point2d(roi.tl()), fill->widest_px, options_.flat_cup_rise)))
       continue;
     // A rounded end's lowest point lies between the edges; a corner where
     // one edge meets a background band lies on that edge.

@@ -166,12 +166,23 @@ struct Fill {
   double width_fraction = 0;  // of the corridor's width, at the seed row
   double cap_fraction = 0;    // of the corridor's width, a tenth of the width above the lowest row (round end: small)
   double cap_of_widest = 0;   // of the area's widest row, a tenth of that width above the lowest row (round: about 0.6, flat: 1)
+  int widest_px = 0;          // the area's widest row (pixels)
   cv::Mat mask;               // CV_8U, window size, 255 inside
 };
 // why (optional): set to kNoSeed, kSmallArea or kNoEnd when it returns nullopt.
 std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
                                const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step,
                                const cv::Mat& skin = cv::Mat(), double merge_chroma = 0, WindowOutcome* why = nullptr);
+
+// Whether the Canny curves of a window (`edges`) end in a rounded end within
+// 3 px of `bottom` (window pixels) as tight as a finger's of width
+// `width_px`: a curve's lowest point from which, width_px steps along it on
+// either side (one side left, one right), it has risen by rise * width_px.
+// A half circle of that width rises about 0.75 of it; the corners of a flat
+// end as wide, or the broad round of a hand's edge, 0.5 or less. The
+// detector asks it of an area whose end looked flat: a corridor narrower than
+// the finger clips the area, not the finger's end.
+bool RoundEndUnder(const cv::Mat& edges, const cv::Point2d& bottom, double width_px, double rise);
 
 // Of the rows of an area (a mask placed at `origin`, full resolution) that
 // lie within an edge's rows, the fraction whose outermost pixel on `side`

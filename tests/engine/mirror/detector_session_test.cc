@@ -14,12 +14,12 @@
 namespace mt::mirror {
 namespace {
 
-DetectionScore RunSession(const std::string& dir, bool verbose) {
+DetectionScore RunSession(const std::string& dir, bool verbose, const DetectorOptions& options = {}) {
   Session s = OpenSession(dir);
   DetectionScore total;
   for (const std::string& cam : s.info.cameras) {
     const CameraCalibration* cal = s.calibration->Find(cam);
-    CameraDetector det(DetectorOptions{}, MirrorGeometry(cal->model, s.calibration->display));
+    CameraDetector det(options, MirrorGeometry(cal->model, s.calibration->display));
     DetectionScore cam_score;
     for (int f = 0; f < s.info.frames; ++f) {
       Frame fr = LoadMirrorFrame(dir, cam, f, s.info.fps);
@@ -87,6 +87,27 @@ TEST(CameraDetector, HoldsItsMeasuredAccuracyOnTheDefaultSession) {
   EXPECT_GE(s.Recall(), 0.93);
   EXPECT_GE(s.Precision(), 0.75);
   EXPECT_LE(s.MedianErrorPx(), 1.05);
+}
+
+// Three hands (seed 7, 90 frames): fingers seen by one edge, or by edges
+// slanted across them, get a corridor narrower than the finger, and the area
+// clipped by it ended flat. Where the window's edges show the rounded end
+// under it (flat_cup_rise) the tip counts: measured recall 0.761 -> 0.774,
+// precision 0.663 -> 0.669 (8 more of 615 visible tips found, 2 fewer false).
+TEST(CameraDetector, AFingerWiderThanItsCorridorStillEndsRound) {
+  const std::string session = (testing::TempDir() / "three").string();
+  sim::MirrorSessionOptions so;
+  so.seed = 7;
+  so.scene.hands = 3;
+  sim::WriteMirrorSession(session, so);
+  DetectorOptions off;
+  off.flat_cup_rise = 0;
+  const DetectionScore with = RunSession(session, false), without = RunSession(session, false, off);
+  std::printf("recall %.3f -> %.3f, precision %.3f -> %.3f\n", without.Recall(), with.Recall(), without.Precision(),
+              with.Precision());
+  EXPECT_GE(with.matched, without.matched + 5);
+  EXPECT_LE(with.detections - with.matched, without.detections - without.matched + 2);  // false tips
+  EXPECT_GE(with.Recall(), 0.76);
 }
 
 }  // namespace

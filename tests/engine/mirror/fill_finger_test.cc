@@ -95,6 +95,27 @@ TEST(FillFinger, AnUprightNarrowerThanItsCorridorEndsFlat) {
   EXPECT_LT(round->cap_of_widest, DetectorOptions{}.max_cap_of_widest);
 }
 
+// The rounded end in a window's Canny curves, asked of an area that looked
+// flat: a finger's round end is one, a flat end as wide is not, and nor is
+// the broad round of a hand's lower edge.
+TEST(RoundEndUnder, AFingersRoundEndNotAFlatEndOrAHandsBroadRound) {
+  const double rise = DetectorOptions{}.flat_cup_rise;
+  Window finger;  // 17 px wide, its lowest row 70
+  cv::rectangle(finger.image, cv::Point(42, 0), cv::Point(58, 62), cv::Scalar(60, 90, 130), cv::FILLED);
+  cv::circle(finger.image, cv::Point(50, 62), 8, cv::Scalar(60, 90, 130), cv::FILLED, cv::LINE_8);
+  finger.Finish();
+  EXPECT_TRUE(RoundEndUnder(finger.edges, {50, 70.5}, 17, rise));
+  EXPECT_FALSE(RoundEndUnder(finger.edges, {50, 60.5}, 17, rise));  // not under that point
+  Window post;  // as wide, cut flat
+  cv::rectangle(post.image, cv::Point(42, 0), cv::Point(58, 70), cv::Scalar(60, 90, 130), cv::FILLED);
+  post.Finish();
+  EXPECT_FALSE(RoundEndUnder(post.edges, {50, 70.5}, 17, rise));
+  Window hand;  // a round of radius 40 ending at row 70
+  cv::circle(hand.image, cv::Point(50, 30), 40, cv::Scalar(60, 90, 130), cv::FILLED, cv::LINE_8);
+  hand.Finish();
+  EXPECT_FALSE(RoundEndUnder(hand.edges, {50, 70.5}, 17, rise));
+}
+
 TEST(FillFinger, ASlantedCutIsNotARoundedEnd) {
   // A band whose lower border slants across the corridor (a finger lying
   // across the corridor's background edges, a beam behind): the area ends in
