@@ -82,7 +82,12 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
   const auto pred = Predict(time_s);
   for (int t = 0; t < nt; ++t)
     for (int m = 0; m < nm; ++m) {
-      double d = cv::norm(cv::Vec3d(meas[m].point_in_display - pred[t]));
+      // Near the prediction, or near where the track is: one wrong
+      // measurement (a two-view hypothesis up the finger, 10 mm off) swings
+      // the velocity, and the prediction runs off from the finger, which
+      // the next, right measurement then misses by more than the gate.
+      double d = std::min(cv::norm(cv::Vec3d(meas[m].point_in_display - pred[t])),
+                          cv::norm(cv::Vec3d(meas[m].point_in_display - tracks_[t].tip.position)));
       const double distance = d;
       if (meas[m].direction && tracks_[t].tip.has_direction) {
         // The angle between the two 3D directions, not their yaws: a steep

@@ -80,6 +80,28 @@ std::set<int> StopWhileHidden(TrackerOptions options) {
   return ids;
 }
 
+// Two wrong measurements in a row (a two-view hypothesis up the finger,
+// 10-20 mm off) swing a track's velocity so that its prediction runs off
+// from the finger by more than the gate: the right measurement that comes
+// next is still near where the track is, and stays its.
+TEST(FingertipTracker, AWrongMeasurementDoesNotThrowTheTrackOffItsFinger) {
+  FingertipTracker tracker;
+  std::set<int> ids;
+  for (int f = 0; f < 40; ++f) {
+    const double x = 100 + f;
+    const double off = f == 20 ? 10 : f == 21 ? 20 : 0;
+    std::vector<stereo::Fingertip3d> m = {Tip(x + 0.5 * off, 50 - off, 20, 90)};
+    m[0].views = 3;  // reported at once (a new track too)
+    for (const auto& t : tracker.Update(f / 30.0, m)) {
+      ids.insert(t.id);
+      if (f == 23) {
+        EXPECT_NEAR(t.position.y, 50, 6);  // back on the finger
+      }
+    }
+  }
+  EXPECT_EQ(ids.size(), 1u);
+}
+
 TEST(FingertipTracker, AFingerThatStopsWhileHiddenKeepsItsId) {
   EXPECT_EQ(StopWhileHidden({}).size(), 1u);
   TrackerOptions flying;
