@@ -1262,11 +1262,11 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     // one) clips the area to a strip, which then fills the corridor, and the
     // strip's end is its cut through the rounded end. The window's edges
     // still show that rounded end under the area's lowest point.
+    // (Its edges are looked at last, after every other test: the curves cost
+    // more than the rest.)
     const bool flat = fill->cap_fraction > options_.max_cap_fraction || fill->cap_of_widest > options_.max_cap_of_widest;
     const bool clipped = fill->widest_px >= 0.8 * width_px;
-    if (flat && !(options_.flat_cup_rise > 0 && clipped &&
-                  RoundEndUnder(edges, fill->bottom - cv::Point2d(roi.tl()), fill->widest_px, options_.flat_cup_rise)))
-      continue;
+    if (flat && !(options_.flat_cup_rise > 0 && clipped)) continue;
     // A rounded end's lowest point lies between the edges; a corner where
     // one edge meets a background band lies on that edge.
     const double inset = std::min(fill->bottom.x - left.X(fill->bottom.y), right.X(fill->bottom.y) - fill->bottom.x);
@@ -1325,6 +1325,8 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     d.left_pair = finger.left_pair;
     d.right_pair = finger.right_pair;
     if (d.score < options_.min_score) continue;
+    outcome = WindowOutcome::kFlatEnd;
+    if (flat && !RoundEndUnder(edges, fill->bottom - cv::Point2d(roi.tl()), fill->widest_px, options_.flat_cup_rise)) continue;
     outcome = WindowOutcome::kTip;
     st.detections.push_back(d);
   }
