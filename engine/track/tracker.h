@@ -41,7 +41,7 @@ struct TrackerOptions {
   double single_view_max_frames = 10; // ... and for at most this many frames in a row
   double min_separation_mm = 15;  // two fingertips' lowest points are further apart (a finger is ~16 mm thick): closer is one tip seen twice
   double min_stack_mm = 20;       // ... and one tip right above another (within min_separation sideways) is further up than this
-  double revive_max_s = 5;        // a new track takes the id of one lost at most this long ago nearby (0: off)
+  double revive_max_s = 10;       // a new track takes the id of one lost at most this long ago nearby (0: off)
   double revive_gate_mm = 20;     // ... lost this near its first position, plus
   double revive_speed_mm_s = 100; // ... this much per second it was gone,
   double revive_max_mm = 60;      // ... but never further than this

@@ -139,7 +139,7 @@ TEST(FingertipTracker, AFingerFoundAgainNearWhereItWasLostKeepsItsId) {
   EXPECT_NE(*a0.begin(), *b0.begin()) << "revival off";
   auto [b1, a1] = LostAndFound({}, 30, 45, 90);  // 20 + 100 x 1.5 = 170, capped at 60 mm
   EXPECT_NE(*a1.begin(), *b1.begin()) << "further than revive_max_mm";
-  auto [b2, a2] = LostAndFound({}, 30, 200, 10);  // 6.7 s
+  auto [b2, a2] = LostAndFound({}, 30, 400, 10);  // 13.3 s
   EXPECT_NE(*a2.begin(), *b2.begin()) << "gone longer than revive_max_s";
   // Hidden 6 frames, reported again 7 frames (0.23 s) after it was last
   // seen: the revival gate is 43 mm there, the gate of the track itself 20.
