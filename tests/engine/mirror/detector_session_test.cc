@@ -92,8 +92,8 @@ TEST(CameraDetector, HoldsItsMeasuredAccuracyOnTheDefaultSession) {
 // Three hands (seed 7, 90 frames): fingers seen by one edge, or by edges
 // slanted across them, get a corridor narrower than the finger, and the area
 // clipped by it ended flat. Where the window's edges show the rounded end
-// under it (flat_cup_rise) the tip counts: measured recall 0.761 -> 0.774,
-// precision 0.663 -> 0.669 (8 more of 615 visible tips found, 2 fewer false).
+// under it (flat_cup_rise) the tip counts: measured recall 0.761 -> 0.776,
+// precision 0.663 -> 0.667 (9 more of 615 visible tips found, as many false).
 TEST(CameraDetector, AFingerWiderThanItsCorridorStillEndsRound) {
   const std::string session = (testing::TempDir() / "three").string();
   sim::MirrorSessionOptions so;
