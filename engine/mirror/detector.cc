@@ -106,6 +106,19 @@ struct Cup {
   cv::Point2d p;
   double spread = 0;  // horizontal distance between the two points k steps away
 };
+// Point i of a closed contour c (n >= 2k + 1 points) is a cup's bottom: lower
+// than every point within k steps, the points k steps away both risen by
+// `rise`, one left of it and one right.
+bool CupAt(const std::vector<cv::Point>& c, int i, int k, double rise) {
+  const int n = static_cast<int>(c.size());
+  auto at = [&](int j) { return c[((j % n) + n) % n]; };
+  const int y = c[i].y;
+  for (int j = 1; j <= k; ++j)
+    if (at(i + j).y > y || at(i - j).y > y) return false;
+  const cv::Point a = at(i - k), b = at(i + k);
+  return y - a.y >= rise && y - b.y >= rise && (a.x - c[i].x) * (b.x - c[i].x) < 0;
+}
+
 std::vector<Cup> FindCups(const cv::Mat& edges, int k, double rise) {
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(edges, contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
@@ -115,12 +128,9 @@ std::vector<Cup> FindCups(const cv::Mat& edges, int k, double rise) {
     if (n < 2 * k + 1) continue;
     auto at = [&](int i) { return c[((i % n) + n) % n]; };
     for (int i = 0; i < n; ++i) {
+      if (!CupAt(c, i, k, rise)) continue;
       const int y = c[i].y;
-      bool lowest = true;
-      for (int j = 1; j <= k && lowest; ++j) lowest = at(i + j).y <= y && at(i - j).y <= y;
-      if (!lowest) continue;
       const cv::Point a = at(i - k), b = at(i + k);
-      if (y - a.y < rise || y - b.y < rise || (a.x - c[i].x) * (b.x - c[i].x) >= 0) continue;
       // The flat bottom of a cup gives a run of equal points: keep its middle.
       int run_l = 0, run_r = 0;
       while (run_l < k && at(i - run_l - 1).y == y) ++run_l;
@@ -155,18 +165,9 @@ bool RoundEndUnder(const cv::Mat& edges, const cv::Point2d& bottom, double width
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(edges(box), contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE, box.tl());
   for (const auto& c : contours) {
-    const int n = static_cast<int>(c.size());
-    if (n < 2 * k + 1) continue;
-    auto at = [&](int i) { return c[((i % n) + n) % n]; };
-    for (int i = 0; i < n; ++i) {
-      if (std::abs(c[i].x - b.x) > near || std::abs(c[i].y - b.y) > near) continue;
-      const int y = c[i].y;
-      bool lowest = true;
-      for (int j = 1; j <= k && lowest; ++j) lowest = at(i + j).y <= y && at(i - j).y <= y;
-      if (!lowest) continue;
-      const cv::Point l = at(i - k), r = at(i + k);
-      if (y - l.y >= rise * width_px && y - r.y >= rise * width_px && (l.x - c[i].x) * (r.x - c[i].x) < 0) return true;
-    }
+    if (static_cast<int>(c.size()) < 2 * k + 1) continue;
+    for (int i = 0; i < static_cast<int>(c.size()); ++i)
+      if (std::abs(c[i].x - b.x) <= near && std::abs(c[i].y - b.y) <= near && CupAt(c, i, k, rise * width_px)) return true;
   }
   return false;
 }
