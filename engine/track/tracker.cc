@@ -25,6 +25,8 @@ const TrackerOptionInfo kTable[] = {
     {"single_view_gate_mm", "mm", "A track no 3D fingertip continues follows the sight line of a tip only one camera sees, if it passes this near the track's prediction (0: off)", &O::single_view_gate_mm, 0, 50},
     {"single_view_min_hits", "frames", "... if the track was seen in 3D this many frames (a ghost must not live on in one camera)", &O::single_view_min_hits, 0, 1000},
     {"single_view_max_frames", "frames", "... and for at most this many frames in a row (the depth along the line is the prediction's guess)", &O::single_view_max_frames, 0, 300},
+    {"single_view_over_mm", "mm", "A steady track (below) whose 3D match lies further than this from its prediction follows instead a one-camera sight line within half that distance of the prediction: a hand's ghost where the finger was, not the finger moving on (0: off)", &O::single_view_over_mm, 0, 100},
+    {"single_view_steady", "0..1", "... steady: its velocity changed last frame by at most this fraction of it (a prediction thrown by a wrong match is not trusted over a 3D tip)", &O::single_view_steady, 0, 10},
     {"min_separation_mm", "mm", "Two fingertips closer than this are one tip seen twice (a finger is about 16 mm thick; correspondence offers a second hypothesis of one tip up to about 12 mm off)", &O::min_separation_mm, 0, 50},
     {"min_stack_mm", "mm", "... and a fingertip right above another is this much higher: two cameras' detections up a finger's shaft meet in a ghost 15-20 mm over its tip (0: min_separation_mm alone)", &O::min_stack_mm, 0, 100},
     {"revive_max_s", "s", "A finger lost (hidden, missed) and found again within this long near where it was keeps its id: a new track, when first reported, takes the id of the nearest such lost track (0: off)", &O::revive_max_s, 0, 60},
@@ -129,23 +131,52 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
       if (bm >= 0) best[t] = bm, used[bm] = 1;
     }
   }
+  // How far sight line k passes from track t's prediction (-1: it points away).
+  auto ray_offset = [&](int t, int k) {
+    const cv::Vec3d p(pred[t].x, pred[t].y, pred[t].z);
+    const double s = (p - rays[k].origin).dot(rays[k].dir);
+    return s <= 0 ? -1.0 : cv::norm(rays[k].origin + s * rays[k].dir - p);
+  };
+  // Only a track with a history follows a sight line (a ghost seen once in
+  // one camera must not live on), and not for long: the depth along the line
+  // is a guess.
+  auto may_follow_ray = [&](int t) {
+    return options_.single_view_gate_mm > 0 && tracks_[t].hits >= options_.single_view_min_hits &&
+           tracks_[t].single_view_frames < options_.single_view_max_frames;
+  };
+  // A finger moving on while its hand's ghost (a knuckle two cameras see,
+  // still) stays within the gate: the track matched to the ghost stops dead
+  // and the finger, found again, gets a new id (seed 31, frames 79-83). When
+  // a steady track's match lies far from its prediction and a tip one camera
+  // alone sees lies on a sight line much nearer it, the sight line carries
+  // the track. Not when the prediction itself is new: a wrong match last
+  // frame swings the velocity, and the prediction then runs off the finger.
+  if (options_.single_view_over_mm > 0)
+    for (int t = 0; t < nt; ++t) {
+      if (best[t] < 0 || !may_follow_ray(t)) continue;
+      const double off_match = cv::norm(cv::Vec3d(meas[best[t]].point_in_display - pred[t]));
+      if (off_match <= options_.single_view_over_mm) continue;
+      const Track& tr = tracks_[t];
+      const double dt = std::max(1e-6, time_s - tr.last_time_s);
+      if (cv::norm(tr.tip.acceleration_mm_s2) * dt > options_.single_view_steady * cv::norm(tr.tip.velocity_mm_s)) continue;
+      for (int k = 0; k < static_cast<int>(rays.size()); ++k) {
+        const double off = ray_offset(t, k);
+        if (off >= 0 && off <= options_.single_view_gate_mm && off < 0.5 * off_match) {
+          best[t] = -1;  // the match may start a track of its own
+          break;
+        }
+      }
+    }
   // Tracks no 3D tip continues: the nearest one-camera sight line within the
   // gate, each line to one track, nearest pairs first.
   std::vector<int> ray_of(nt, -1);
   if (options_.single_view_gate_mm > 0 && !rays.empty()) {
     std::vector<std::tuple<double, int, int>> pairs;
     for (int t = 0; t < nt; ++t) {
-      // Only a track with a history (a ghost seen once in one camera must not
-      // live on), and not for long: the depth along the line is a guess.
-      if (best[t] >= 0 || tracks_[t].hits < options_.single_view_min_hits ||
-          tracks_[t].single_view_frames >= options_.single_view_max_frames)
-        continue;
-      const cv::Vec3d p(pred[t].x, pred[t].y, pred[t].z);
+      if (best[t] >= 0 || !may_follow_ray(t)) continue;
       for (int k = 0; k < static_cast<int>(rays.size()); ++k) {
-        const double s = (p - rays[k].origin).dot(rays[k].dir);
-        if (s <= 0) continue;
-        const double off = cv::norm(rays[k].origin + s * rays[k].dir - p);
-        if (off <= options_.single_view_gate_mm) pairs.emplace_back(off, t, k);
+        const double off = ray_offset(t, k);
+        if (off >= 0 && off <= options_.single_view_gate_mm) pairs.emplace_back(off, t, k);
       }
     }
     std::sort(pairs.begin(), pairs.end());

@@ -39,6 +39,8 @@ struct TrackerOptions {
   double single_view_gate_mm = 8; // a track no 3D tip continues follows a one-camera sight line this near its prediction (0: off)
   double single_view_min_hits = 30;   // ... if it was seen in 3D this many frames
   double single_view_max_frames = 10; // ... and for at most this many frames in a row
+  double single_view_over_mm = 8; // a steady track's 3D match this far from its prediction gives way to a sight line within half of it (0: off)
+  double single_view_steady = 0.25;   // ... steady: its velocity changed by at most this fraction last frame
   double min_separation_mm = 15;  // two fingertips' lowest points are further apart (a finger is ~16 mm thick): closer is one tip seen twice
   double min_stack_mm = 20;       // ... and one tip right above another (within min_separation sideways) is further up than this
   double revive_max_s = 10;       // a new track takes the id of one lost at most this long ago nearby (0: off)

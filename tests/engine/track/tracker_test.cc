@@ -102,6 +102,41 @@ TEST(FingertipTracker, AWrongMeasurementDoesNotThrowTheTrackOffItsFinger) {
   EXPECT_EQ(ids.size(), 1u);
 }
 
+// A finger moving along x at 180 mm/s, seen in 3D for 40 frames; then for
+// six frames two cameras see only a still ghost (a knuckle) 9 mm behind
+// where the finger was, within the gate, while a third camera still sees the
+// finger (its sight line); then the finger is seen in 3D again. Returns the
+// ids reported within 10 mm of the finger.
+std::set<int> GhostBehindAMovingFinger(TrackerOptions options) {
+  FingertipTracker tracker(options);
+  std::set<int> ids;
+  for (int f = 0; f < 60; ++f) {
+    const cv::Point3d tip(100 + 6 * f, 80, 25);
+    std::vector<stereo::Fingertip3d> m;
+    std::vector<SightLine> rays;
+    if (f < 40 || f >= 46) {
+      m.push_back(Tip(tip.x, tip.y, tip.z, 0));
+    } else {
+      m.push_back(Tip(336, 88, 22, 0));
+      const cv::Vec3d origin(tip.x, -300, 40), to(tip.x, tip.y, tip.z);
+      rays.push_back({origin, (to - origin) / cv::norm(to - origin)});
+    }
+    for (const auto& t : tracker.Update(f / 30.0, m, rays))
+      if (cv::norm(cv::Vec3d(t.position - tip)) < 10) ids.insert(t.id);
+  }
+  return ids;
+}
+
+TEST(FingertipTracker, AStillGhostDoesNotStopATrackWhoseFingerOneCameraStillSees) {
+  EXPECT_EQ(GhostBehindAMovingFinger({}).size(), 1u);
+  TrackerOptions off;
+  off.single_view_over_mm = 0;
+  EXPECT_EQ(GhostBehindAMovingFinger(off).size(), 2u) << "the track stops on the ghost; the finger gets a new id";
+  TrackerOptions nervous;
+  nervous.single_view_steady = 0;  // never steady enough: the sight line never beats the 3D match
+  EXPECT_EQ(GhostBehindAMovingFinger(nervous).size(), 2u);
+}
+
 TEST(FingertipTracker, AFingerThatStopsWhileHiddenKeepsItsId) {
   EXPECT_EQ(StopWhileHidden({}).size(), 1u);
   TrackerOptions flying;
