@@ -103,8 +103,8 @@ TEST(FingertipTracker, AWrongMeasurementDoesNotThrowTheTrackOffItsFinger) {
 }
 
 // A finger moving along x at 180 mm/s, seen in 3D for 40 frames; then for
-// six frames two cameras see only a still ghost (a knuckle) 9 mm behind
-// where the finger was, within the gate, while a third camera still sees the
+// six frames two cameras see only a still ghost (a knuckle) 9 mm from
+// where the finger was (within the gate) while a third camera still sees the
 // finger (its sight line); then the finger is seen in 3D again. Returns the
 // ids reported within 10 mm of the finger.
 std::set<int> GhostBehindAMovingFinger(TrackerOptions options) {
