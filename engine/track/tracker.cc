@@ -27,6 +27,7 @@ const TrackerOptionInfo kTable[] = {
     {"single_view_max_frames", "frames", "... and for at most this many frames in a row (the depth along the line is the prediction's guess)", &O::single_view_max_frames, 0, 300},
     {"single_view_over_mm", "mm", "A steady track (below) whose 3D match lies further than this from its prediction follows instead a one-camera sight line within half that distance of the prediction: a hand's ghost where the finger was, not the finger moving on (0: off)", &O::single_view_over_mm, 0, 100},
     {"single_view_steady", "ratio", "... steady: its velocity changed last frame by at most this fraction of it (a prediction thrown by a wrong match is not trusted over a 3D tip)", &O::single_view_steady, 0, 10},
+    {"single_view_drift_mm", "mm", "A track follows a sight line only while its speed along it, times how long since it was last seen in 3D, stays within this: motion along a camera's line of sight does not show in that camera (0: off)", &O::single_view_drift_mm, 0, 1000},
     {"min_separation_mm", "mm", "Two fingertips closer than this are one tip seen twice (a finger is about 16 mm thick; correspondence offers a second hypothesis of one tip up to about 12 mm off)", &O::min_separation_mm, 0, 50},
     {"min_stack_mm", "mm", "... and a fingertip right above another is this much higher: two cameras' detections up a finger's shaft meet in a ghost 15-20 mm over its tip (0: min_separation_mm alone)", &O::min_stack_mm, 0, 100},
     {"revive_max_s", "s", "A finger lost (hidden, missed) and found again within this long near where it was keeps its id: a new track, when first reported, takes the id of the nearest such lost track (0: off)", &O::revive_max_s, 0, 60},
@@ -144,6 +145,18 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     return options_.single_view_gate_mm > 0 && tracks_[t].hits >= options_.single_view_min_hits &&
            tracks_[t].single_view_frames < options_.single_view_max_frames;
   };
+  // How far track t may have moved along sight line k since it was last
+  // measured in 3D, unseen: a finger moving along a camera's line of sight
+  // stays on that line however far it goes, while the track, slowing as a
+  // coasting one does, falls behind it. Its speed then, not now: coasting
+  // has slowed the track, not the finger.
+  auto unseen_mm = [&](int t, int k) {
+    const Track& tr = tracks_[t];
+    return std::abs(tr.velocity_3d_mm_s.dot(rays[k].dir)) * std::max(0.0, time_s - tr.time_3d_s);
+  };
+  auto within_drift = [&](int t, int k) {
+    return options_.single_view_drift_mm <= 0 || unseen_mm(t, k) <= options_.single_view_drift_mm;
+  };
   // A finger moving on while its hand's ghost (a knuckle two cameras see,
   // still) stays within the gate: the track matched to the ghost stops dead
   // and the finger, found again, gets a new id (seed 31, frames 79-83). When
@@ -161,7 +174,8 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
       if (cv::norm(tr.tip.acceleration_mm_s2) * dt > options_.single_view_steady * cv::norm(tr.tip.velocity_mm_s)) continue;
       for (int k = 0; k < static_cast<int>(rays.size()); ++k) {
         const double off = ray_offset(t, k);
-        if (off >= 0 && off <= options_.single_view_gate_mm && off < 0.5 * off_match) {
+        if (off >= 0 && off <= options_.single_view_gate_mm && off < 0.5 * off_match &&
+            within_drift(t, k)) {
           best[t] = -1;  // the match may start a track of its own
           break;
         }
@@ -176,7 +190,8 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
       if (best[t] >= 0 || !may_follow_ray(t)) continue;
       for (int k = 0; k < static_cast<int>(rays.size()); ++k) {
         const double off = ray_offset(t, k);
-        if (off >= 0 && off <= options_.single_view_gate_mm) pairs.emplace_back(off, t, k);
+        if (off >= 0 && off <= options_.single_view_gate_mm && within_drift(t, k))
+          pairs.emplace_back(off, t, k);
       }
     }
     std::sort(pairs.begin(), pairs.end());
@@ -243,6 +258,8 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
       }
     }
     tr.single_view_frames = 0;
+    tr.velocity_3d_mm_s = tr.tip.velocity_mm_s;
+    tr.time_3d_s = time_s;
     ++tr.hits;
     ++tr.streak;
     tr.confirmed |= Confirms(tr.streak, m.views);
@@ -294,6 +311,7 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     t.last_time_s = time_s;
     t.seen_at = t.tip.position;
     t.seen_time_s = time_s;
+    t.time_3d_s = time_s;
     t.hits = 1;
     t.streak = 1;
     t.confirmed = Confirms(t.streak, meas[m].views);

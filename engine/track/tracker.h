@@ -37,10 +37,11 @@ struct TrackerOptions {
   double smoothing = 0.6;         // weight of the measurement in each update (0..1]
   double coast_decay = 0.5;       // a track not seen this frame keeps this fraction of its velocity [0..1]
   double single_view_gate_mm = 8; // a track no 3D tip continues follows a one-camera sight line this near its prediction (0: off)
-  double single_view_min_hits = 30;   // ... if it was seen in 3D this many frames
+  double single_view_min_hits = 20;   // ... if it was seen in 3D this many frames
   double single_view_max_frames = 10; // ... and for at most this many frames in a row
   double single_view_over_mm = 8; // a steady track's 3D match this far from its prediction gives way to a sight line within half of it (0: off)
   double single_view_steady = 0.25;   // ... steady: its velocity changed by at most this fraction last frame
+  double single_view_drift_mm = 8;    // a track follows a sight line only while its speed along it, times how long since it was seen in 3D, stays within this (the line hides that motion; 0: off)
   double min_separation_mm = 15;  // two fingertips' lowest points are further apart (a finger is ~16 mm thick): closer is one tip seen twice
   double min_stack_mm = 20;       // ... and one tip right above another (within min_separation sideways) is further up than this
   double revive_max_s = 10;       // a new track takes the id of one lost at most this long ago nearby (0: off)
@@ -96,6 +97,8 @@ class FingertipTracker {
     int streak = 0;              // frames in a row it was measured in 3D
     bool confirmed = false;      // seen confirm_frames in a row, or by confirm_views cameras at once
     int single_view_frames = 0;  // in a row, followed along one camera's sight line
+    cv::Vec3d velocity_3d_mm_s{0, 0, 0};  // its velocity when last measured in 3D ...
+    double time_3d_s = 0;                 // ... and when that was
     bool announced = false;      // reported once (its id settled)
     int id_hits = 0;             // hits of the tracks its id was revived from (see revive_min_hits)
     cv::Point3d seen_at;         // where it was last measured (3D or along a sight line)

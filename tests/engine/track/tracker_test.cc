@@ -137,6 +137,40 @@ TEST(FingertipTracker, AStillGhostDoesNotStopATrackWhoseFingerOneCameraStillSees
   EXPECT_EQ(GhostBehindAMovingFinger(nervous).size(), 2u);
 }
 
+// A finger moving at 150 mm/s straight along one camera's line of sight,
+// seen in 3D for 30 frames; then for ten frames only that camera sees it.
+// Its sight line is then the same every frame: it does not show the motion.
+// Returns how many frames report the finger more than 10 mm from where it is.
+int FarReportsAlongASightLine(TrackerOptions options) {
+  FingertipTracker tracker(options);
+  int far = 0;
+  const cv::Vec3d origin(300, -300, 40);
+  for (int f = 0; f < 40; ++f) {
+    const cv::Point3d tip(300, 20 + 5 * f, 10);
+    std::vector<stereo::Fingertip3d> m;
+    std::vector<SightLine> rays;
+    if (f < 30) {
+      m.push_back(Tip(tip.x, tip.y, tip.z, 90));
+    } else {
+      const cv::Vec3d to(tip.x, tip.y, tip.z);
+      rays.push_back({origin, (to - origin) / cv::norm(to - origin)});
+    }
+    for (const auto& t : tracker.Update(f / 30.0, m, rays))
+      if (cv::norm(cv::Vec3d(t.position - tip)) > 10) ++far;
+  }
+  return far;
+}
+
+TEST(FingertipTracker, ATrackDoesNotFollowASightLineAlongWhichItsFingerMoves) {
+  const int with_limit = FarReportsAlongASightLine({});
+  TrackerOptions unlimited;
+  unlimited.single_view_drift_mm = 0;
+  const int without = FarReportsAlongASightLine(unlimited);
+  EXPECT_LE(with_limit, 2) << "the line is followed while the finger can have moved along it by 8 mm at most";
+  EXPECT_GE(without, 6) << "followed to the end of single_view_max_frames, falling ever further behind";
+  EXPECT_LT(with_limit, without);
+}
+
 TEST(FingertipTracker, AFingerThatStopsWhileHiddenKeepsItsId) {
   EXPECT_EQ(StopWhileHidden({}).size(), 1u);
   TrackerOptions flying;
