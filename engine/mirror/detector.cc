@@ -741,6 +741,7 @@ void CameraDetector::CopyState(const State& from, State& to) {
   from.background.copyTo(to.background);
   from.previous.copyTo(to.previous);
   to.last_fingers = from.last_fingers;
+  to.background_frames = from.background_frames;
 }
 
 const DetectorStages& CameraDetector::Process(const cv::Mat& image) {
@@ -800,8 +801,11 @@ void CameraDetector::Interest(State& state) {
     state.previous = grey.clone();
     st.interest = cv::Mat(grey.size(), CV_8U, cv::Scalar(255));
     st.first_frame = true;
+    state.background_frames = 0;
+    st.background_frames = 0;
     return;
   }
+  st.background_frames = ++state.background_frames;
   // Exposure changes scale the whole image: compare after matching the means.
   double mean_now = cv::mean(grey)[0];
   double gain_bg = std::clamp(mean_now / std::max(1.0, cv::mean(state.background)[0]), 0.5, 2.0);
@@ -1280,7 +1284,12 @@ void CameraDetector::HighRes(const cv::Mat& image) {
         EdgeSupport(fill->mask, roi.tl(), finger.seen_side < 0 ? left : right, finger.seen_side, 0.5 * factor_ + 2) <
             options_.min_edge_support)
       continue;
-    if (!st.change.empty() && MeanInside(st.change, fill->mask, roi.tl(), factor_) < options_.min_change_grey) continue;
+    // Not while the background is still the first frame: a hand over the
+    // glass then is in it, and its fingers, still or slow, would differ
+    // from it too little (seed 8, camera 2, frames 1-6).
+    if (!st.change.empty() && st.background_frames >= options_.change_warmup_frames &&
+        MeanInside(st.change, fill->mask, roi.tl(), factor_) < options_.min_change_grey)
+      continue;
     // Shading changes brightness, not chromaticity: the area's mean colour
     // tells skin from the wood, glass and walls behind it. With skin_area
     // every pixel of the area is skin, and so is their mean (its r and g are

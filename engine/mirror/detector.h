@@ -124,6 +124,7 @@ struct DetectorStages {
   std::array<double, static_cast<int>(Stage::kCount)> stage_ms{};
   double total_ms = 0;
   bool first_frame = false;              // no background yet: the whole image was of interest
+  int background_frames = 0;             // frames the background has been learned over before this one
 };
 
 // The finger's own area, the high-resolution tip finder: grown from a point
@@ -228,6 +229,7 @@ class CameraDetector {
     cv::Mat background;   // CV_32F low resolution
     cv::Mat previous;     // CV_8U low resolution
     std::vector<LowResFinger> last_fingers;  // the fingers last frame's tips came from (refined edges, last_tip)
+    int background_frames = 0;  // frames the background has been learned over (0: it is the first frame)
   };
   static void CopyState(const State& from, State& to);
   const DetectorStages& Run(const cv::Mat& image, State& state);

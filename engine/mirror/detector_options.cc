@@ -44,6 +44,7 @@ const DetectorOptionInfo kTable[] = {
     {"min_tip_inset_fraction", "ratio", "The tip lies at least this fraction of the finger's width inside its edges (a corner where one edge meets a background band is not a rounded end)", &O::min_tip_inset_fraction, 0, 0.5},
     {"min_edge_support", "ratio", "A finger found by one edge (the other a guess): at least this fraction of its area's rows beside that edge end on it (the scene behind, a pillar or the heel of the hand, does not; 0: off)", &O::min_edge_support, 0, 1},
     {"min_change_grey", "grey", "The finger's area differs on average at least this much from the background (it is not the scene behind)", &O::min_change_grey, 0, 128},
+    {"change_warmup_frames", "frames", "... tested only once the background has been learned over this many frames: until then it is the first frame, with the hands that were over the glass then", &O::change_warmup_frames, 0, 1000},
     {"max_end_width_fraction", "ratio", "A quarter of its width above its rounded end, the skin across a finger (up to an edge or a pixel that is not skin) spans at most this many of its widths: the round end of a fist, a palm or a knuckle, also skin, is much wider (colour cameras; 0: off)", &O::max_end_width_fraction, 0, 10},
     {"min_skin_r", "r", "The finger's area is skin: its mean normalised red R/(R+G+B) is at least this (colour cameras; 0 and 1: off)", &O::min_skin_r, 0, 1},
     {"max_skin_r", "r", "... and at most this", &O::max_skin_r, 0, 1},

@@ -55,6 +55,7 @@ struct DetectorOptions {
   double min_tip_inset_fraction = 0.1; // the tip lies at least this fraction of the finger's width inside its edges
   double min_edge_support = 0.4;       // a single edge's finger: of its area's rows beside the edge, this fraction run along it
   double min_change_grey = 2.5;        // the finger's area differs on average this much from the background
+  double change_warmup_frames = 10;    // ... once the background has been learned over this many frames (before, it is the first frame, hands and all)
   double max_end_width_fraction = 2;  // a quarter width above its end a finger's skin spans at most this many widths (0: off)
   // Skin: the finger's area's mean normalised chromaticity r = R/(R+G+B),
   // g = G/(R+G+B) lies in these ranges (colour cameras only). Defaults: r is

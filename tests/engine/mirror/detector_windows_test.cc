@@ -65,6 +65,30 @@ TEST(CameraDetectorWindows, AnEdgeOfAnUnreflectedPairIsAlsoTriedAsALoneEdge) {
   EXPECT_EQ(DetectionsNear(old.Process(s.image), s.tip, 6), 0);
 }
 
+// The same finger over the glass from the first frame on, still: the
+// background starts as that frame, finger and all, so the finger's area
+// does not differ from it. It is found while the background is being
+// learned (change_warmup_frames), not only in the first frame.
+TEST(CameraDetectorWindows, AFingerOverTheGlassFromTheFirstFrameIsFoundWhileTheBackgroundIsLearned) {
+  sim::Rig rig = sim::MakeRig(sim::RigOptions{});
+  MirrorGeometry g(rig.cameras[0], rig.display);
+  Scene s = ThinFingerBesideCupboard(g);
+  DetectorOptions o;
+  o.lone_edge_width_tolerance = 0;  // as above: the finger is found by its lone edge
+  ASSERT_GE(o.change_warmup_frames, 5);
+  CameraDetector det(o, g);
+  for (int f = 0; f < 5; ++f) EXPECT_EQ(DetectionsNear(det.Process(s.image), s.tip, 6), 1) << "frame " << f;
+  o.change_warmup_frames = 0;
+  CameraDetector at_once(o, g);
+  EXPECT_EQ(DetectionsNear(at_once.Process(s.image), s.tip, 6), 1) << "the first frame has no background to differ from";
+  const DetectorStages& st = at_once.Process(s.image);
+  EXPECT_EQ(DetectionsNear(st, s.tip, 6), 0) << "the second is compared with the first";
+  bool background = false;
+  for (size_t k = 0; k < st.rois.size(); ++k)
+    background |= st.roi_outcome[k] == WindowOutcome::kBackground && st.rois[k].contains(s.tip);
+  EXPECT_TRUE(background) << "its window says why";
+}
+
 // The same finger with skin running on from its left side just above its
 // rounded end (a band of skin colour over the dark background, without an
 // edge between it and the finger; left of the corridor the finger's edge
