@@ -144,17 +144,17 @@ TEST(FingertipTracker, AStillGhostDoesNotStopATrackWhoseFingerOneCameraStillSees
 int FarReportsAlongASightLine(TrackerOptions options) {
   FingertipTracker tracker(options);
   int far = 0;
-  const cv::Vec3d origin(300, -300, 40);
+  const cv::Vec3d origin(300, -300, 40), start(300, 20, 25);
+  const cv::Vec3d dir = (start - origin) / cv::norm(start - origin);
   for (int f = 0; f < 40; ++f) {
-    const cv::Point3d tip(300, 20 + 5 * f, 10);
+    const cv::Vec3d at = start + 5.0 * f * dir;
+    const cv::Point3d tip(at[0], at[1], at[2]);
     std::vector<stereo::Fingertip3d> m;
     std::vector<SightLine> rays;
-    if (f < 30) {
+    if (f < 30)
       m.push_back(Tip(tip.x, tip.y, tip.z, 90));
-    } else {
-      const cv::Vec3d to(tip.x, tip.y, tip.z);
-      rays.push_back({origin, (to - origin) / cv::norm(to - origin)});
-    }
+    else
+      rays.push_back({origin, dir});
     for (const auto& t : tracker.Update(f / 30.0, m, rays))
       if (cv::norm(cv::Vec3d(t.position - tip)) > 10) ++far;
   }
