@@ -206,7 +206,7 @@ TEST(FingertipTracker, AFingerFoundAgainNearWhereItWasLostKeepsItsId) {
   auto [b0, a0] = LostAndFound(off, 30, 45, 30);
   ASSERT_EQ(a0.size(), 1u);
   EXPECT_NE(*a0.begin(), *b0.begin()) << "revival off";
-  auto [b1, a1] = LostAndFound({}, 30, 45, 90);  // 20 + 100 x 1.5 = 170, capped at 60 mm
+  auto [b1, a1] = LostAndFound({}, 30, 45, 150);  // 20 + 100 x 1.5 = 170, capped at 110 mm
   EXPECT_NE(*a1.begin(), *b1.begin()) << "further than revive_max_mm";
   auto [b2, a2] = LostAndFound({}, 30, 400, 10);  // 13.3 s
   EXPECT_NE(*a2.begin(), *b2.begin()) << "gone longer than revive_max_s";
