@@ -22,6 +22,8 @@ const CorrespondenceOptionInfo kTable[] = {
     {"max_reprojection_px", "px", "A 3D tip whose projections lie further from its detections is not one", &O::max_reprojection_px, 0.1, 50},
     {"history_gate_mm", "mm", "A track's predicted position within this pulls a hypothesis (trajectory history)", &O::history_gate_mm, 0, 500},
     {"occlusion_px", "px", "A camera that sees no tip where a hypothesis projects, but one this near it, may just not see it (hidden)", &O::occlusion_px, 0, 640},
+    {"occluder_ahead_px", "px", "... but not one its point lies further than this beyond, the way that finger points: a finger hides only what lies behind its tip (640: any near tip may hide it)", &O::occluder_ahead_px, -40, 640},
+    {"own_tip_px", "px", "... though a tip this near may be the point's own, seen off: that camera is not silent either way", &O::own_tip_px, 0, 640},
     {"silent_penalty", "cost", "A camera that should see a hypothesis but has no tip near it counts this much against it (a new two-view tip needs a cost under 1.5)", &O::silent_penalty, 0, 5},
     {"no_finger_penalty", "cost", "A camera that should see a hypothesis and shows no finger colour along its last 8 mm counts this much against it (1.5: never taken; 0: off)", &O::no_finger_penalty, 0, 5},
 };
@@ -182,7 +184,11 @@ std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cams,
           h.direction = DirectionOf(cams, det, h);
           // A camera that should see the point (in front, inside its image) but
           // has nothing near it speaks against it. Near another of its tips the
-          // point may be hidden behind that finger: no penalty there. One that
+          // point may be hidden behind that finger, if it lies behind the tip
+          // (on its knuckle side): no penalty there. Beyond a tip nothing of its
+          // finger can hide it (two cameras' views of two different fingers
+          // made such points, on the scene behind, and tracks kept them). A tip
+          // very near may be the point's own, seen off: no penalty. One that
           // shows no finger colour at all where the finger's last 8 mm would
           // be (up the finger's direction, or straight up without one) sees
           // the scene behind: the point is not a finger.
@@ -193,7 +199,13 @@ std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cams,
             const cv::Point2d q = cams[c]->Project(p);
             if (!cams[c]->InImage(q, 5)) continue;
             bool near_other = false;
-            for (const auto& d : det[c]) near_other |= cv::norm(d.px - q) < o.occlusion_px;
+            for (const auto& d : det[c]) {
+              const double dist = cv::norm(d.px - q);
+              if (dist >= o.occlusion_px) continue;
+              const double a = d.yaw_deg * CV_PI / 180;
+              const double ahead = (q - d.px).dot(cv::Point2d(std::cos(a), std::sin(a)));
+              near_other |= dist <= o.own_tip_px || ahead <= o.occluder_ahead_px;
+            }
             if (!near_other) ++silent;
             if (evidence && o.no_finger_penalty > 0) {
               bool looked = false, finger = false;

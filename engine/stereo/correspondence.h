@@ -41,6 +41,8 @@ struct CorrespondenceOptions {
   double max_reprojection_px = 4;
   double history_gate_mm = 30;    // a predicted track position within this pulls a hypothesis
   double occlusion_px = 40;       // a camera silent about a point this near one of its tips may just not see it
+  double occluder_ahead_px = 0;   // ... unless the point lies further than this beyond that tip, the way it points
+  double own_tip_px = 8;          // ... which does not apply to a tip this near: it may be the point's own, seen off
   double silent_penalty = 0.9;    // cost of a camera that should see the point and has no tip near it
   double no_finger_penalty = 1.5; // cost of a camera that should see the point and shows no finger colour there (0: off)
   // Throws std::invalid_argument naming the first field out of its range.

@@ -90,6 +90,39 @@ TEST(Correspond, ASilentCameraWeighsAgainstANewTwoViewTipNotATrackedOne) {
   EXPECT_LT(cv::norm(tracked[0].point_in_display - tip), 0.01);
 }
 
+// A silent camera may not see the point because another finger hides it:
+// then the point lies behind that finger's tip (on its knuckle side), not
+// beyond it, the way it points. A tip very near the projection may be the
+// point's own, seen a few pixels off: then the camera is not silent at all.
+TEST(Correspond, ATipNearTheProjectionExcusesASilentCameraOnlyIfItsFingerCouldHideThePoint) {
+  Rig rig;
+  const cv::Point3d tip(200, 150, 10);
+  const cv::Point2d q = rig.models[2].Project(tip);
+  const FingerEvidence shows_finger = [](int, const cv::Point2d&) { return true; };
+  CorrespondenceOptions o;
+  o.silent_penalty = 1.0;  // a silent third camera: cost 0.5 + 1.0, benefit 0
+  auto with_third = [&](const cv::Point2d& at, double yaw_deg) {
+    auto det = TwoViews(rig, tip);
+    det[2].push_back({at, yaw_deg, 1});
+    const auto r = Correspond(rig.cams, det, rig.display, {}, o, shows_finger);
+    for (const auto& f : r)
+      if (f.detection[0] == 0 && f.detection[1] == 0 && cv::norm(f.point_in_display - tip) < 0.01) return true;
+    return false;
+  };
+  // A finger pointing down the image, its tip 20 px below the projection:
+  // the point is behind it, hidden.
+  EXPECT_TRUE(with_third(q + cv::Point2d(0, 20), 90));
+  // The same tip pointing up the image: the point lies 20 px beyond it.
+  EXPECT_FALSE(with_third(q + cv::Point2d(0, 20), -90));
+  // A tip 20 px above, pointing down: the point lies beyond it again.
+  EXPECT_FALSE(with_third(q - cv::Point2d(0, 20), 90));
+  // ... but 6 px away, whichever way it points, it may be this point's own.
+  EXPECT_TRUE(with_third(q - cv::Point2d(0, 6), 90));
+  // With the rule off (640 px beyond), any near tip excuses the camera.
+  o.occluder_ahead_px = 640;
+  EXPECT_TRUE(with_third(q - cv::Point2d(0, 20), 90));
+}
+
 TEST(Correspond, ACameraThatCannotSeeThePointIsNotAsked) {
   Rig rig;
   // The third camera turned away from the display.
