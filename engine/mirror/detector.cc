@@ -399,6 +399,51 @@ bool CutAtWaist(cv::Mat& mask, const cv::Rect& roi, int from_row, double width_p
   return false;
 }
 
+// The area can run on past the fingertip into the scene behind, where no
+// edge and no skin test stops it (a brownish background of the finger's
+// brightness). Chromaticity tells them apart where brightness does not: the
+// rows below `from_row` whose mean is more than max_chroma from the body's
+// (the area's rows down to from_row), for a fifth of the finger's width or
+// more in a row, are cut off from the first of them. Shading darkens the
+// rounded end but keeps its chromaticity, and the end's last few rows (blended
+// with what lies behind) are too few to cut. True when it cut.
+bool CutAtColourChange(const cv::Mat& window, cv::Mat& mask, int from_row, double width_px, double max_chroma,
+                       cv::Rect& box) {
+  if (window.channels() != 3) return false;
+  cv::Mat inside = mask(Inner(cv::Rect(0, 0, window.cols, window.rows)));
+  auto row_sum = [&](int y, cv::Scalar& sum) {
+    const uint8_t* m = inside.ptr<uint8_t>(y);
+    const cv::Vec3b* w = window.ptr<cv::Vec3b>(y);
+    int n = 0;
+    for (int x = box.x; x < box.x + box.width; ++x)
+      if (m[x] == 255) sum += cv::Scalar(w[x][0], w[x][1], w[x][2]), ++n;
+    return n;
+  };
+  cv::Scalar body_sum;
+  int body_n = 0;
+  for (int y = box.y; y <= std::min(from_row, box.y + box.height - 1); ++y) body_n += row_sum(y, body_sum);
+  if (body_n == 0) return false;
+  const cv::Scalar body = MeanOf(body_sum, body_n);
+  const int run_needed = std::max(3, cvRound(0.2 * width_px));
+  int run_start = -1;
+  for (int y = std::max(box.y, from_row + 1); y < box.y + box.height; ++y) {
+    cv::Scalar sum;
+    const int n = row_sum(y, sum);
+    double chroma = 0, ratio = 0;
+    if (n > 0) CompareColours(body, MeanOf(sum, n), 3, &chroma, &ratio);
+    if (n == 0 || chroma <= max_chroma) {
+      run_start = -1;
+      continue;
+    }
+    if (run_start < 0) run_start = y;
+    if (y - run_start + 1 < run_needed) continue;
+    inside.rowRange(run_start, inside.rows).setTo(0, inside.rowRange(run_start, inside.rows) == 255);
+    box.height = run_start - box.y;
+    return true;
+  }
+  return false;
+}
+
 // Sub-pixel row of the brightness step below bottom_row in column col: where
 // |dI/dy| peaks (Canny keeps one of the two pixels either side of a step).
 double StepBelow(const cv::Mat& dy, int bottom_row, int col) {
@@ -435,7 +480,7 @@ int CountValue(const cv::Mat& mask, int row, int value, int x0 = 0, int x1 = -1)
 
 std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
                                const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step,
-                               const cv::Mat& skin, double merge_chroma, WindowOutcome* why) {
+                               const cv::Mat& skin, double merge_chroma, WindowOutcome* why, double end_chroma) {
   CV_Assert(skin.empty() || (skin.type() == CV_8U && skin.size() == window.size()));
   auto fail = [why](WindowOutcome o) {
     if (why) *why = o;
@@ -472,6 +517,7 @@ std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, cons
   if (merge_chroma > 0) MergeSameColourParts(window, mask, roi, step, merge_chroma, box, body_sum, body_area, filled);
   GrowPastShadingEdge(window, mask, roi, width_px, step, box, body_sum, body_area, filled);
   const bool waist = CutAtWaist(mask, roi, seed.y + cvRound(0.3 * width_px), width_px, box);
+  if (end_chroma > 0) CutAtColourChange(window, mask, seed.y, width_px, end_chroma, box);
   const int bottom_row = box.y + box.height - 1;
   double sum_x = 0;
   int n = 0;
@@ -1255,7 +1301,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     // The tip: the lowest point of the finger's own area (FillFinger), if
     // that area ends in a rounded end and is not the scene behind.
     std::optional<Fill> fill = FillFinger(window, edges, dy, roi, left, right, y_end, width_px, options_.fill_step_grey,
-                                          window_skin, options_.merge_chroma, &st.roi_outcome.back());
+                                          window_skin, options_.merge_chroma, &st.roi_outcome.back(), options_.end_chroma);
     WindowOutcome& outcome = st.roi_outcome.back();
     if (!fill) continue;
     st.roi_fill.back() = fill->mask;

@@ -173,7 +173,8 @@ struct Fill {
 // why (optional): set to kNoSeed, kSmallArea or kNoEnd when it returns nullopt.
 std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
                                const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step,
-                               const cv::Mat& skin = cv::Mat(), double merge_chroma = 0, WindowOutcome* why = nullptr);
+                               const cv::Mat& skin = cv::Mat(), double merge_chroma = 0, WindowOutcome* why = nullptr,
+                               double end_chroma = 0);
 
 // Whether the Canny curves of a window (`edges`) end in a rounded end within
 // 3 px of `bottom` (window pixels) as tight as a finger's of width

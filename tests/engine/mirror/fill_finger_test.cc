@@ -237,6 +237,46 @@ TEST(FillFinger, APartSplitOffByShadingJoinsTheArea) {
   EXPECT_NEAR(merged->bottom.y, 90.5, 1.0);
 }
 
+// Below its rounded end the finger fades, without an edge, into a strip of
+// the scene behind of about its brightness but greyer (a wooden post seen
+// past the tip): the area runs on down the strip. Cut where its rows turn
+// from the body's chromaticity, it ends at the fingertip; a strip of the
+// finger's own chromaticity, only darker (shading), is not cut.
+TEST(FillFinger, TheAreaEndsWhereItsRowsTurnFromTheFingersChromaticity) {
+  auto finger_over_strip = [](const cv::Vec3d& strip) {
+    Window w;
+    const cv::Vec3d skin(60, 70, 160);
+    for (int y = 80; y <= 112; ++y) {
+      const double t = std::clamp((y - 90) / 12.0, 0.0, 1.0);  // per row at most 5 grey of any channel
+      const cv::Vec3d c = (1 - t) * skin + t * strip;
+      cv::line(w.image, cv::Point(44, y), cv::Point(56, y), cv::Scalar(c[0], c[1], c[2]));
+    }
+    cv::rectangle(w.image, cv::Point(38, 0), cv::Point(62, 78), cv::Scalar(skin[0], skin[1], skin[2]), cv::FILLED);
+    cv::circle(w.image, cv::Point(50, 78), 12, cv::Scalar(skin[0], skin[1], skin[2]), cv::FILLED, cv::LINE_8);
+    w.Finish();
+    return w;
+  };
+  const cv::Rect roi(0, 0, 100, 120);
+  auto fill = [&](const Window& w, double end_chroma) {
+    return FillFinger(w.image, w.edges, w.dy, roi, Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25, 6, cv::Mat(),
+                      0, nullptr, end_chroma);
+  };
+  const Window grey = finger_over_strip({100, 100, 110});
+  auto on = fill(grey, 0);
+  ASSERT_TRUE(on);
+  EXPECT_GT(on->bottom.y, 108) << "the area should run down the strip without the cut";
+  auto cut = fill(grey, 0.02);
+  ASSERT_TRUE(cut);
+  EXPECT_NEAR(cut->bottom.x, 50, 1.0);
+  EXPECT_NEAR(cut->bottom.y, 91, 2.0);
+  // The same strip in the finger's colour at 0.6 of its brightness.
+  const Window dark = finger_over_strip({36, 42, 96});
+  auto shaded = fill(dark, 0.02), shaded_uncut = fill(dark, 0);
+  ASSERT_TRUE(shaded && shaded_uncut);
+  EXPECT_GT(shaded->bottom.y, 96) << "shading alone must not cut the area";
+  EXPECT_EQ(shaded->bottom, shaded_uncut->bottom);
+}
+
 // A finger found by one edge, the other a guess: its area's side runs along
 // the seen edge; the scene behind, grown from the guessed side (a pillar
 // beside the edge), does not.
