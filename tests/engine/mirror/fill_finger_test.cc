@@ -247,7 +247,7 @@ TEST(FillFinger, TheAreaEndsWhereItsRowsTurnFromTheFingersChromaticity) {
     Window w;
     const cv::Vec3d skin(60, 70, 160);
     for (int y = 80; y <= 112; ++y) {
-      const double t = std::clamp((y - 90) / 12.0, 0.0, 1.0);  // per row at most 5 grey of any channel
+      const double t = std::clamp((y - 90) / 12.0, 0.0, 1.0);  // per row at most 6 grey of any channel (the fill step)
       const cv::Vec3d c = (1 - t) * skin + t * strip;
       cv::line(w.image, cv::Point(44, y), cv::Point(56, y), cv::Scalar(c[0], c[1], c[2]));
     }
