@@ -375,6 +375,13 @@ void GrowPastShadingEdge(const cv::Mat& window, cv::Mat& mask, const cv::Rect& r
 // may have run on into the reflection: the two rounded ends make a waist.
 // Cuts at the first waist below from_row (narrow, and widening again soon
 // below it); true when it cut.
+// Frees the area's pixels from `row` down (the mask's inside, window
+// coordinates) and ends its box above that row.
+void CutAreaFrom(cv::Mat& inside, int row, cv::Rect& box) {
+  inside.rowRange(row, inside.rows).setTo(0, inside.rowRange(row, inside.rows) == 255);
+  box.height = row - box.y;
+}
+
 bool CutAtWaist(cv::Mat& mask, const cv::Rect& roi, int from_row, double width_px, cv::Rect& box) {
   cv::Mat inside = mask(Inner(roi));
   std::vector<int> widths(roi.height, 0);
@@ -392,8 +399,7 @@ bool CutAtWaist(cv::Mat& mask, const cv::Rect& roi, int from_row, double width_p
     int wider = 0;
     for (int k = y + 1; k <= std::min(to, y + reach); ++k) wider = std::max(wider, widths[k]);
     if (wider < 0.6 * width_px) continue;
-    inside.rowRange(y + 1, roi.height).setTo(0, inside.rowRange(y + 1, roi.height) == 255);
-    box.height = y - box.y + 1;
+    CutAreaFrom(inside, y + 1, box);
     return true;
   }
   return false;
@@ -407,10 +413,10 @@ bool CutAtWaist(cv::Mat& mask, const cv::Rect& roi, int from_row, double width_p
 // more in a row, are cut off from the first of them. Shading darkens the
 // rounded end but keeps its chromaticity, and the end's last few rows (blended
 // with what lies behind) are too few to cut. True when it cut.
-bool CutAtColourChange(const cv::Mat& window, cv::Mat& mask, int from_row, double width_px, double max_chroma,
-                       cv::Rect& box) {
+bool CutAtColourChange(const cv::Mat& window, cv::Mat& mask, const cv::Rect& roi, int from_row, double width_px,
+                       double max_chroma, cv::Rect& box) {
   if (window.channels() != 3) return false;
-  cv::Mat inside = mask(Inner(cv::Rect(0, 0, window.cols, window.rows)));
+  cv::Mat inside = mask(Inner(roi));
   auto row_sum = [&](int y, cv::Scalar& sum) {
     const uint8_t* m = inside.ptr<uint8_t>(y);
     const cv::Vec3b* w = window.ptr<cv::Vec3b>(y);
@@ -437,8 +443,7 @@ bool CutAtColourChange(const cv::Mat& window, cv::Mat& mask, int from_row, doubl
     }
     if (run_start < 0) run_start = y;
     if (y - run_start + 1 < run_needed) continue;
-    inside.rowRange(run_start, inside.rows).setTo(0, inside.rowRange(run_start, inside.rows) == 255);
-    box.height = run_start - box.y;
+    CutAreaFrom(inside, run_start, box);
     return true;
   }
   return false;
@@ -517,7 +522,7 @@ std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, cons
   if (merge_chroma > 0) MergeSameColourParts(window, mask, roi, step, merge_chroma, box, body_sum, body_area, filled);
   GrowPastShadingEdge(window, mask, roi, width_px, step, box, body_sum, body_area, filled);
   const bool waist = CutAtWaist(mask, roi, seed.y + cvRound(0.3 * width_px), width_px, box);
-  if (end_chroma > 0) CutAtColourChange(window, mask, seed.y, width_px, end_chroma, box);
+  if (end_chroma > 0) CutAtColourChange(window, mask, roi, seed.y, width_px, end_chroma, box);
   const int bottom_row = box.y + box.height - 1;
   double sum_x = 0;
   int n = 0;
