@@ -552,6 +552,29 @@ std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, cons
   return fill;
 }
 
+std::optional<double> AreaAxisSlope(const cv::Mat& area, double bottom_y, double width_px, double widths) {
+  CV_Assert(area.type() == CV_8U);
+  const int y1 = std::min(area.rows - 1, cvFloor(bottom_y - 0.5 * width_px));
+  const int y0 = std::max(0, cvCeil(bottom_y - widths * width_px));
+  // Least squares x = m y + b over the rows' middles.
+  double sy = 0, sx = 0, syy = 0, sxy = 0;
+  int n = 0;
+  for (int y = y0; y <= y1; ++y) {
+    const uint8_t* r = area.ptr<uint8_t>(y);
+    double sum = 0;
+    int count = 0;
+    for (int x = 0; x < area.cols; ++x)
+      if (r[x]) sum += x, ++count;
+    if (!count) continue;
+    const double xm = sum / count;
+    sy += y, sx += xm, syy += double(y) * y, sxy += xm * y, ++n;
+  }
+  if (n < std::max(4, cvRound(0.5 * width_px))) return std::nullopt;
+  const double den = n * syy - sy * sy;
+  if (den <= 1e-9) return std::nullopt;
+  return (n * sxy - sx * sy) / den;
+}
+
 void DropReflectionEnds(std::vector<Detection>& detections, const MirrorGeometry& geometry, const DetectorOptions& o) {
   if (o.reflection_end_min_widths <= 0) return;
   std::vector<char> drop(detections.size(), 0);
@@ -1376,6 +1399,8 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     d.tip_px = tip;
     d.window = static_cast<int>(st.rois.size()) - 1;
     double m = 0.5 * (left.m + right.m);
+    if (options_.axis_widths > 0)
+      if (const auto axis = AreaAxisSlope(fill->mask, fill->bottom.y - roi.y, width_px, options_.axis_widths)) m = *axis;
     d.yaw_deg = std::atan2(1.0, m) * 180.0 / CV_PI;
     d.width_px = width_px;
     const double pair_cost = finger.from_cup || finger.unreflected || finger.from_track ? 1.0

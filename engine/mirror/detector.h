@@ -192,6 +192,15 @@ bool RoundEndUnder(const cv::Mat& edges, const cv::Point2d& bottom, double width
 // runs along the edge it was found by. 0 when no row does.
 double EdgeSupport(const cv::Mat& mask, cv::Point origin, const EdgeLine& edge, int side, double tolerance_px);
 
+// The finger's image direction from its area: the slope m (x = m y + b,
+// window pixels) of the line through the middles of the area's rows from
+// half a width above bottom_y (the rounded end's rows lean however the end
+// is lit) up to `widths` widths. The edges a window was built on are often
+// one side's, the scene's or another finger's: on seeds 7 and 62 their mean
+// slope was more than 30 deg off for 18% of the tips found (a lone edge's:
+// 23%), the area's midline for 12% (16%). None with too few rows.
+std::optional<double> AreaAxisSlope(const cv::Mat& area, double bottom_y, double width_px, double widths);
+
 // A finger's reflection runs on below its tip, the finger mirrored about
 // the glass, and where it ends (its far end, or where the reflected hand
 // cuts it) it is round as well: two cameras' such ends can meet in a ghost

@@ -52,6 +52,7 @@ const DetectorOptionInfo kTable[] = {
     {"max_skin_g", "g", "... and at most this", &O::max_skin_g, 0, 1},
     {"skin_area", "0/1", "1: the finger's area grows only over pixels of skin's chromaticity (by the ranges above; shading does not stop it, the glass and the reflection's tint do)", &O::skin_area, 0, 1},
     {"merge_chroma", "r,g", "Parts next to the finger's area across a thin edge (shading, a highlight) join it when their mean chromaticity differs by at most this (0: never)", &O::merge_chroma, 0, 0.2},
+    {"axis_widths", "widths", "The finger's pointing direction in the image is the line through the middles of its area's rows, from half a width above the tip up to this many widths (the edges a window was built on are often one side's, or another finger's; 0: those edges' mean slope)", &O::axis_widths, 0, 20},
     {"end_chroma", "r,g", "The finger's area ends where its rows below the seed, for a fifth of its width or more, are this far from the body's mean chromaticity: it has run on into the scene behind, not the fingertip (0: off)", &O::end_chroma, 0, 0.2},
     {"min_finger_width_mm", "mm", "Narrowest finger between its two edges", &O::min_finger_width_mm, 1, 100},
     {"max_finger_width_mm", "mm", "Widest finger between its two edges", &O::max_finger_width_mm, 1, 100},

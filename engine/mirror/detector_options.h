@@ -65,6 +65,7 @@ struct DetectorOptions {
   double min_skin_g = 0.26, max_skin_g = 0.37;
   double skin_area = 1;                // 1: the finger's area grows only over pixels of skin's chromaticity
   double merge_chroma = 0.01;          // parts split off the area by shading edges join at most this far in chromaticity
+  double axis_widths = 3;              // the finger's image direction: the midline of its area's rows up to this many widths above the tip (0: its edges')
   double end_chroma = 0.02;            // the area ends where its rows below the seed turn this far from the body's chromaticity (0: off)
   double min_finger_width_mm = 8;      // a finger's width between its two edges
   double max_finger_width_mm = 26;

@@ -65,8 +65,9 @@ TEST(CameraDetector, DISABLED_FindsSimulatedFingertips) {
 }
 
 // What the pipeline does reach today, as a floor that catches a regression:
-// on the default simulated session recall 0.969, precision 0.759, median
-// 0.97 px (round 20; 0.957, 0.758, 0.99 px before the area was cut where its
+// on the default simulated session recall 0.969, precision 0.760, median
+// 0.97 px (round 21; 0.759 before the image direction came from the area;
+// 0.957, 0.758, 0.99 px before the area was cut where its
 // colour turns from the finger's; 0.947, 0.77, 0.99 px in round 16;
 // 0.952, 0.72 before an end as wide as the area's own widest row
 // was taken for flat: round 16; 1.10 px before the tip was taken at the rounded end's extreme

@@ -280,6 +280,22 @@ TEST(FillFinger, TheAreaEndsWhereItsRowsTurnFromTheFingersChromaticity) {
 // A finger found by one edge, the other a guess: its area's side runs along
 // the seen edge; the scene behind, grown from the guessed side (a pillar
 // beside the edge), does not.
+// The finger's image direction from its area: the midline of its rows above
+// the rounded end (whose last rows, the cap, lean however the end is lit).
+TEST(AreaAxisSlope, TheMidlineOfTheAreasRowsAboveItsEnd) {
+  cv::Mat area(120, 100, CV_8U, cv::Scalar(0));
+  // A finger 16 px wide leaning x = 0.4 y + 10 down to row 90 ...
+  for (int y = 20; y <= 90; ++y)
+    area.row(y).colRange(cvRound(0.4 * y + 2), cvRound(0.4 * y + 18)).setTo(255);
+  // ... whose last 8 rows are a cap lit off to one side.
+  for (int y = 83; y <= 90; ++y) area.row(y).setTo(0), area.row(y).colRange(20, 40).setTo(255);
+  const auto m = AreaAxisSlope(area, 90, 16, 3);
+  ASSERT_TRUE(m.has_value());
+  EXPECT_NEAR(*m, 0.4, 0.02);
+  // Too few rows above the end to say: none.
+  EXPECT_FALSE(AreaAxisSlope(area(cv::Rect(0, 78, 100, 13)), 12, 16, 3).has_value());
+}
+
 TEST(EdgeSupport, AFingersAreaRunsAlongTheEdgeItWasFoundBy) {
   Window w = FingerOverBand();
   auto fill = FillFinger(w.image, w.edges, w.dy, cv::Rect(0, 0, 100, 120), Vertical(38, 10, 78), Vertical(62, 10, 78), 78,
