@@ -80,7 +80,7 @@ bool Closest(const Ray& a, const Ray& b, cv::Vec3d* mid, double* gap) {
 }
 
 // The finger's 3D direction: each view's image direction spans a plane with
-// its camera centre; two planes cross along the finger. Oriented knuckle to
+// its camera centre; the planes cross along the finger. Oriented knuckle to
 // tip by the first view.
 std::optional<cv::Vec3d> DirectionOf(const std::vector<const CameraModel*>& cams,
                                      const std::vector<std::vector<ViewDetection>>& det, const Fingertip3d& f) {
@@ -96,9 +96,19 @@ std::optional<cv::Vec3d> DirectionOf(const std::vector<const CameraModel*>& cams
     if (cv::norm(n) > 1e-9) normals.push_back(n / cv::norm(n));
   }
   if (normals.size() < 2) return std::nullopt;
-  cv::Vec3d dir = normals[0].cross(normals[1]);
-  if (cv::norm(dir) < 0.05) return std::nullopt;  // planes nearly parallel: no direction
-  dir /= cv::norm(dir);
+  // The line closest to lying in every plane: the eigenvector of the least
+  // eigenvalue of the sum of n n^T (two planes: their crossing). Every view
+  // counts: from the first two alone, one bad image direction decided (on
+  // seeds 1, 7, 22 and 62 three-view tips' yaw was off by 11.8 deg median,
+  // 67.7 p90; now 10.2, 45.4).
+  cv::Matx33d scatter = cv::Matx33d::zeros();
+  for (const cv::Vec3d& n : normals) scatter += n * n.t();
+  cv::Matx31d values;
+  cv::Matx33d vectors;
+  cv::eigen(scatter, values, vectors);  // descending
+  // Planes nearly parallel (for two, crossing at under 3 degrees): no direction.
+  if (values(1) < 1 - std::sqrt(1 - 0.05 * 0.05)) return std::nullopt;
+  cv::Vec3d dir(vectors(2, 0), vectors(2, 1), vectors(2, 2));
   for (int c = 0; c < nc; ++c) {
     if (f.detection[c] < 0) continue;
     const ViewDetection& d = det[c][f.detection[c]];

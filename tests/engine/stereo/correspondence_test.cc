@@ -3,6 +3,7 @@
 // camera's pixels say decides.
 #include "engine/stereo/correspondence.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -136,6 +137,31 @@ TEST(Correspond, ACameraThatCannotSeeThePointIsNotAsked) {
   EXPECT_EQ(asked, 0);
   ASSERT_EQ(r.size(), 1u);
   EXPECT_LT(cv::norm(r[0].point_in_display - tip), 0.01);
+}
+
+// The finger's 3D direction comes from every view's image direction: one
+// view's far off (its window's edge another finger's) no longer decides it
+// when two others agree (here 10 deg off; from the first two views alone, as
+// before, 41 deg).
+TEST(Correspond, ThreeViewsDirectionOutweighsOneWrongImageDirection) {
+  Rig rig;
+  const cv::Point3d tip(200, 150, 10);
+  const cv::Vec3d dir = cv::normalize(cv::Vec3d(0.3, 0.8, -0.55));
+  std::vector<std::vector<ViewDetection>> det(3);
+  for (int c = 0; c < 3; ++c) {
+    const cv::Point2d at = rig.models[c].Project(tip);
+    const cv::Point2d back = rig.models[c].Project(tip - cv::Point3d(dir * 20.0));
+    det[c].push_back({at, std::atan2(at.y - back.y, at.x - back.x) * 180 / CV_PI, 1});
+  }
+  auto angle_deg = [&](const std::vector<std::vector<ViewDetection>>& d) {
+    const auto tips = Correspond(rig.cams, d, rig.display, {}, CorrespondenceOptions{});
+    EXPECT_EQ(tips.size(), 1u);
+    if (tips.empty() || !tips[0].direction) return 180.0;
+    return std::acos(std::clamp(tips[0].direction->dot(dir), -1.0, 1.0)) * 180 / CV_PI;
+  };
+  EXPECT_LT(angle_deg(det), 0.1);
+  det[0][0].yaw_deg += 25;
+  EXPECT_LT(angle_deg(det), 15);
 }
 
 }  // namespace
