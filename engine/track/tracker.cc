@@ -21,6 +21,8 @@ const TrackerOptionInfo kTable[] = {
     {"confirm_frames", "frames", "A new track is reported once seen this many frames in a row", &O::confirm_frames, 1, 30},
     {"confirm_views", "cameras", "... or at once when this many cameras agree on it (false tips are two-view ones; 0: off)", &O::confirm_views, 0, 16},
     {"smoothing", "0..1", "Weight of each measurement in a track's position, velocity and angles (1: no smoothing)", &O::smoothing, 0.01, 1},
+    {"direction_outlier_deg", "deg", "A measured 3D direction further than this from a track's (a view's wrong image direction, more often than the finger turning) ...", &O::direction_outlier_deg, 0, 180},
+    {"direction_outlier_weight", "0..1", "... moves the track's yaw and pitch by only this fraction of smoothing (1: as any other)", &O::direction_outlier_weight, 0, 1},
     {"coast_decay", "0..1", "A track not seen keeps this fraction of its velocity each frame (a finger that vanished has more often stopped than flown on)", &O::coast_decay, 0, 1},
     {"single_view_gate_mm", "mm", "A track no 3D fingertip continues follows the sight line of a tip only one camera sees, if it passes this near the track's prediction (0: off)", &O::single_view_gate_mm, 0, 50},
     {"single_view_min_hits", "frames", "... if the track was seen in 3D this many frames (a ghost must not live on in one camera)", &O::single_view_min_hits, 0, 1000},
@@ -251,10 +253,15 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
       if (!tr.tip.has_direction) {
         tr.tip.yaw_deg = yaw, tr.tip.pitch_deg = pitch, tr.tip.has_direction = true;
       } else {
-        // Smooth the yaw on the circle.
+        // Smooth the yaw on the circle. A measured direction far from the
+        // track's is more often a view's wrong image direction than the
+        // finger turning (a finger turns a few degrees a frame): it moves
+        // the track's only a little.
+        const double off = std::acos(std::clamp(m.direction->dot(DirectionFromAngles(tr.tip.yaw_deg, tr.tip.pitch_deg)), -1.0, 1.0)) * 180 / CV_PI;
+        const double wa = off > options_.direction_outlier_deg ? a * options_.direction_outlier_weight : a;
         const double d = std::fmod(yaw - tr.tip.yaw_deg + 540.0, 360.0) - 180.0;
-        tr.tip.yaw_deg = std::fmod(tr.tip.yaw_deg + a * d + 540.0, 360.0) - 180.0;
-        tr.tip.pitch_deg = tr.tip.pitch_deg * (1 - a) + pitch * a;
+        tr.tip.yaw_deg = std::fmod(tr.tip.yaw_deg + wa * d + 540.0, 360.0) - 180.0;
+        tr.tip.pitch_deg = tr.tip.pitch_deg * (1 - wa) + pitch * wa;
       }
     }
     tr.single_view_frames = 0;

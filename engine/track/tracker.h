@@ -35,6 +35,8 @@ struct TrackerOptions {
   double confirm_frames = 2;      // a new track is reported after this many frames in a row
   double confirm_views = 3;       // ... or at once when this many cameras see it
   double smoothing = 0.6;         // weight of the measurement in each update (0..1]
+  double direction_outlier_deg = 15;     // a measured direction further than this from the track's ...
+  double direction_outlier_weight = 0.1; // ... moves it by this fraction of smoothing only (1: as any other)
   double coast_decay = 0.5;       // a track not seen this frame keeps this fraction of its velocity [0..1]
   double single_view_gate_mm = 8; // a track no 3D tip continues follows a one-camera sight line this near its prediction (0: off)
   double single_view_min_hits = 20;   // ... if it was seen in 3D this many frames

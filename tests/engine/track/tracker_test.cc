@@ -480,5 +480,32 @@ TEST(FingertipTracker, ConfirmationNeedsFramesInARow) {
   EXPECT_EQ(steady.Update(1 / 30.0, {Tip(200, 80, 20, 90)}).size(), 1u);
 }
 
+// A view's image direction is sometimes far off (the window's edge another
+// finger's or the scene's): a measured direction far from the track's moves
+// it only a little, while a steady turn is followed.
+TEST(FingertipTracker, AnOutlyingDirectionBarelyMovesTheTracksYaw) {
+  auto yaw_after = [](TrackerOptions options, double outlier_yaw) {
+    FingertipTracker tracker(options);
+    double yaw = 0;
+    for (int f = 0; f < 12; ++f) {
+      const auto out = tracker.Update(f / 30.0, {Tip(300, 150, 0, f == 11 ? outlier_yaw : 90)});
+      if (!out.empty()) yaw = out[0].yaw_deg;
+    }
+    return yaw;
+  };
+  EXPECT_NEAR(yaw_after({}, 150), 90, 4);
+  TrackerOptions plain;
+  plain.direction_outlier_weight = 1;
+  EXPECT_NEAR(yaw_after(plain, 150), 126, 1);
+  // Turning 2 degrees a frame, the track follows within a few degrees.
+  FingertipTracker tracker;
+  double yaw = 0;
+  for (int f = 0; f < 30; ++f) {
+    const auto out = tracker.Update(f / 30.0, {Tip(300, 150, 0, 60 + 2 * f)});
+    if (!out.empty()) yaw = out[0].yaw_deg;
+  }
+  EXPECT_NEAR(yaw, 118, 3);
+}
+
 }  // namespace
 }  // namespace mt::track
