@@ -32,6 +32,11 @@ const TrackerOptionInfo kTable[] = {
     {"single_view_drift_mm", "mm", "A track follows a sight line only while its speed along it, times how long since it was last seen in 3D, stays within this: motion along a camera's line of sight does not show in that camera (0: off)", &O::single_view_drift_mm, 0, 1000},
     {"min_separation_mm", "mm", "Two fingertips closer than this are one tip seen twice (a finger is about 16 mm thick; correspondence offers a second hypothesis of one tip up to about 12 mm off)", &O::min_separation_mm, 0, 50},
     {"min_stack_mm", "mm", "... and a fingertip right above another is this much higher: two cameras' detections up a finger's shaft meet in a ghost 15-20 mm over its tip (0: min_separation_mm alone)", &O::min_stack_mm, 0, 100},
+    {"hand_behind_min_mm", "mm", "No new track is started where a tracked finger's hand is (the fist or palm behind its knuckle: its round lower end, which two cameras see, is no fingertip): from this far behind the finger's tip, along its yaw over the glass,", &O::hand_behind_min_mm, 0, 500},
+    {"hand_behind_max_mm", "mm", "... to this far (0: off),", &O::hand_behind_max_mm, 0, 500},
+    {"hand_side_mm", "mm", "... within this far to either side of the finger's line,", &O::hand_side_mm, 0, 200},
+    {"hand_rise_mm", "mm", "... and at least this much higher than its tip (a hand stands over the glass where its finger touches or hovers)", &O::hand_rise_mm, -100, 100},
+    {"hand_min_hits", "frames", "... behind a track seen in 3D this many frames and this frame (its yaw settled)", &O::hand_min_hits, 0, 1000},
     {"revive_max_s", "s", "A finger lost (hidden, missed) and found again within this long near where it was keeps its id: a new track, when first reported, takes the id of the nearest such lost track (0: off)", &O::revive_max_s, 0, 60},
     {"revive_gate_mm", "mm", "... if it appears within this distance of where that track was last seen, plus", &O::revive_gate_mm, 0, 200},
     {"revive_speed_mm_s", "mm/s", "... this much for each second it was gone (it moved while hidden),", &O::revive_speed_mm_s, 0, 2000},
@@ -295,6 +300,27 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     }
   for (size_t i = 0; i < tracks_.size(); ++i)
     if (merged[i]) tracks_[i].tip.missed_frames = options_.max_missed_frames + 1;
+  // A finger's hand lies behind its knuckle: a tracked finger's yaw says
+  // where, over the glass, and the hand stands higher than the tip. No
+  // track starts there, and a young one there ends (the finger's yaw is
+  // noisy: a ghost born while it pointed elsewhere is caught later).
+  auto in_hand = [&](const cv::Point3d& p, const Track* self) {
+    if (options_.hand_behind_max_mm <= 0) return false;
+    for (const Track& t : tracks_) {
+      if (&t == self || t.hits < options_.hand_min_hits || !t.tip.has_direction || t.tip.missed_frames > 0 ||
+          t.single_view_frames > 0)
+        continue;
+      const double yaw = t.tip.yaw_deg * CV_PI / 180, vx = p.x - t.tip.position.x, vy = p.y - t.tip.position.y;
+      const double behind = -(vx * std::cos(yaw) + vy * std::sin(yaw)), side = std::abs(vy * std::cos(yaw) - vx * std::sin(yaw));
+      if (behind >= options_.hand_behind_min_mm && behind <= options_.hand_behind_max_mm && side <= options_.hand_side_mm &&
+          p.z - t.tip.position.z >= options_.hand_rise_mm)
+        return true;
+    }
+    return false;
+  };
+  for (size_t i = 0; i < tracks_.size(); ++i)
+    if (!merged[i] && tracks_[i].hits < options_.hand_min_hits && in_hand(tracks_[i].tip.position, &tracks_[i]))
+      merged[i] = 1, tracks_[i].tip.missed_frames = options_.max_missed_frames + 1;
   // End tracks missed too long (and the merged ones: one tip seen twice);
   // start new ones. An ended finger's id may come back (Revive).
   for (size_t i = 0; i < tracks_.size(); ++i) {
@@ -310,7 +336,7 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     if (taken[m]) continue;
     bool duplicate = false;
     for (size_t k = 0; k < tracks_.size() && !duplicate; ++k) duplicate = same_tip(meas[m].point_in_display, tracks_[k].tip.position);
-    if (duplicate) continue;
+    if (duplicate || in_hand(meas[m].point_in_display, nullptr)) continue;
     Track t;
     t.tip.id = next_id_++;
     t.tip.position = meas[m].point_in_display;

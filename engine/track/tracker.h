@@ -46,6 +46,11 @@ struct TrackerOptions {
   double single_view_drift_mm = 8;    // a track follows a sight line only while its speed along it, times how long since it was seen in 3D, stays within this (the line hides that motion; 0: off)
   double min_separation_mm = 15;  // two fingertips' lowest points are further apart (a finger is ~16 mm thick): closer is one tip seen twice
   double min_stack_mm = 20;       // ... and one tip right above another (within min_separation sideways) is further up than this
+  double hand_behind_min_mm = 50;  // no new track where a tracked finger's hand is: from this far behind its tip (along its yaw, over the glass),
+  double hand_behind_max_mm = 140; // ... to this far (0: off),
+  double hand_side_mm = 40;        // ... this far to either side of its line,
+  double hand_rise_mm = 8;         // ... and this much higher than its tip or more
+  double hand_min_hits = 10;       // ... behind a track seen in 3D this many frames, and now
   double revive_max_s = 10;       // a new track takes the id of one lost at most this long ago nearby (0: off)
   double revive_gate_mm = 20;     // ... lost this near its first position, plus
   double revive_speed_mm_s = 100; // ... this much per second it was gone,

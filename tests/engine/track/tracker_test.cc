@@ -480,6 +480,54 @@ TEST(FingertipTracker, ConfirmationNeedsFramesInARow) {
   EXPECT_EQ(steady.Update(1 / 30.0, {Tip(200, 80, 20, 90)}).size(), 1u);
 }
 
+// A finger's hand (the fist or palm behind its knuckle) ends round too, and
+// two cameras both see it: on seeds 7 and 63 it was a track of its own for
+// 20-40 frames, 80-110 mm behind a tracked finger's tip and 10-30 mm higher.
+// No track starts there, nor lives on there young; a tip as far ahead of the
+// finger, or beside it, is another finger's.
+std::size_t MostTracksWithATipAt(TrackerOptions options, double x, double y, double z) {
+  FingertipTracker tracker(options);
+  std::size_t most = 0;
+  for (int f = 0; f < 30; ++f) {
+    std::vector<stereo::Fingertip3d> m = {Tip(300, 150, 0, 90)};  // pointing along +y
+    if (f >= 15) m.push_back(Tip(x, y, z, -60));
+    most = std::max(most, tracker.Update(f / 30.0, m).size());
+  }
+  return most;
+}
+
+TEST(FingertipTracker, NoTrackStartsInATrackedFingersHand) {
+  EXPECT_EQ(MostTracksWithATipAt({}, 310, 60, 25), 1u);   // 90 mm behind, 10 mm aside, 25 mm up: its hand
+  EXPECT_EQ(MostTracksWithATipAt({}, 310, 240, 25), 2u);  // as far ahead: another finger
+  EXPECT_EQ(MostTracksWithATipAt({}, 390, 150, 25), 2u);  // beside it
+  EXPECT_EQ(MostTracksWithATipAt({}, 310, 60, 2), 2u);    // behind, but on the glass: no hand there
+  TrackerOptions off;
+  off.hand_behind_max_mm = 0;
+  EXPECT_EQ(MostTracksWithATipAt(off, 310, 60, 25), 2u);
+}
+
+TEST(FingertipTracker, AYoungTrackInAFingersHandEnds) {
+  // The hand's ghost appears first, while the finger's track is too young
+  // to speak for its hand; once that track is established the ghost ends.
+  auto counts = [](TrackerOptions options) {
+    FingertipTracker tracker(options);
+    std::vector<std::size_t> n;
+    for (int f = 0; f < 30; ++f) {
+      std::vector<stereo::Fingertip3d> m = {Tip(300, 150, 0, 90)};
+      if (f >= 2) m.push_back(Tip(310, 60, 25, -60));
+      n.push_back(tracker.Update(f / 30.0, m).size());
+    }
+    return n;
+  };
+  const auto n = counts({});
+  EXPECT_EQ(n[5], 2u);   // both reported while the finger's track is young
+  EXPECT_EQ(n[20], 1u);  // then the ghost is gone
+  EXPECT_EQ(n[29], 1u);
+  TrackerOptions off;
+  off.hand_behind_max_mm = 0;
+  EXPECT_EQ(counts(off)[29], 2u);
+}
+
 // A view's image direction is sometimes far off (the window's edge another
 // finger's or the scene's): a measured direction far from the track's moves
 // it only a little, while a steady turn is followed.
