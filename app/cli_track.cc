@@ -165,6 +165,10 @@ int RunEval(const TrackArgs& a) {
                       {"touch_accuracy", s.TouchAccuracy()},
                       {"id_switches", s.id_switches},
                       {"id_switches_per_minute", s.IdSwitchesPerMinute()},
+                      {"yaw_error_deg_median", s.YawErrorDeg(0.5)},
+                      {"yaw_error_deg_p90", s.YawErrorDeg(0.9)},
+                      {"pitch_error_deg_median", s.PitchErrorDeg(0.5)},
+                      {"pitch_error_deg_p90", s.PitchErrorDeg(0.9)},
                       {"timing", Timing(r)}};
   // Each switch, for a look at the frames where it happened.
   nlohmann::json events = nlohmann::json::array();

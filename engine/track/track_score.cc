@@ -1,6 +1,16 @@
 #include "engine/track/track_score.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace mt::track {
+
+double TrackScore::Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  const size_t k = static_cast<size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1) + 0.5);
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
 
 TrackScorer::TrackScorer(std::vector<GroundTruthTipRow> truth, std::vector<GroundTruthViewRow> views, int cameras_needed,
                          double match_mm, double touch_mm, double margin_mm)
@@ -27,6 +37,10 @@ void TrackScorer::Add(int frame, double frame_seconds, const std::vector<Tracked
     used[best] = 1;
     ++score_.matched;
     score_.sum_sq_mm += bd * bd;
+    if (tracks[best].has_direction) {
+      score_.yaw_errors_deg.push_back(std::abs(std::remainder(tracks[best].yaw_deg - g.yaw_deg, 360.0)));
+      score_.pitch_errors_deg.push_back(std::abs(tracks[best].pitch_deg - g.pitch_deg));
+    }
     if (std::abs(g.z_mm - touch_mm_) > margin_mm_) {
       ++score_.touch_scored;
       score_.touch_right += tracks[best].touching == (g.z_mm <= touch_mm_);

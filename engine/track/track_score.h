@@ -26,11 +26,18 @@ struct TrackScore {
   int id_switches = 0;
   std::vector<IdSwitch> switches;  // each of them
   double seconds = 0;
+  // Per matched tip whose track has a direction: how far its yaw and pitch
+  // are from the truth's (deg; yaw on the circle, 0..180).
+  std::vector<double> yaw_errors_deg, pitch_errors_deg;
   double Recall() const { return truths ? double(matched) / truths : 1.0; }
   double Precision() const { return reported ? double(matched) / reported : 1.0; }
   double RmsMm() const { return matched ? std::sqrt(sum_sq_mm / matched) : 0.0; }
   double TouchAccuracy() const { return touch_scored ? double(touch_right) / touch_scored : 1.0; }
   double IdSwitchesPerMinute() const { return seconds > 0 ? id_switches * 60.0 / seconds : 0.0; }
+  double YawErrorDeg(double quantile) const { return Quantile(yaw_errors_deg, quantile); }
+  double PitchErrorDeg(double quantile) const { return Quantile(pitch_errors_deg, quantile); }
+  // The value at that fraction of the sorted values (nearest rank; 0 when empty).
+  static double Quantile(std::vector<double> values, double quantile);
 };
 
 class TrackScorer {

@@ -296,6 +296,35 @@ TEST(TrackScorer, NamesEachIdSwitch) {
   EXPECT_EQ(s.switches[1].to, 5);
 }
 
+// eval reports how far the tracks' yaw and pitch are from the truth's: yaw
+// on the circle (170 against -170 is 20 deg off), tracks without a
+// direction not counted.
+TEST(TrackScorer, ScoresTheTracksDirection) {
+  std::vector<GroundTruthTipRow> truth;
+  std::vector<GroundTruthViewRow> views;
+  for (int f = 0; f < 3; ++f) {
+    truth.push_back({f, 7, 100, 50, 0, 170, 45, true});
+    for (const char* c : {"cam0", "cam1"}) views.push_back({f, c, 7, 10, 10, false});
+  }
+  TrackScorer scorer(truth, views);
+  auto at = [](double yaw, double pitch, bool has_direction) {
+    TrackedTip t;
+    t.position = {100, 50, 0};
+    t.yaw_deg = yaw, t.pitch_deg = pitch, t.has_direction = has_direction;
+    return t;
+  };
+  scorer.Add(0, 1 / 30.0, {at(-170, 40, true)});
+  scorer.Add(1, 1 / 30.0, {at(0, 0, false)});
+  scorer.Add(2, 1 / 30.0, {at(160, 51, true)});
+  const TrackScore& s = scorer.score();
+  ASSERT_EQ(s.yaw_errors_deg.size(), 2u);
+  EXPECT_NEAR(s.yaw_errors_deg[0], 20, 1e-9);
+  EXPECT_NEAR(s.yaw_errors_deg[1], 10, 1e-9);
+  EXPECT_NEAR(s.PitchErrorDeg(0), 5, 1e-9);
+  EXPECT_NEAR(s.PitchErrorDeg(1), 6, 1e-9);
+  EXPECT_NEAR(s.YawErrorDeg(1), 20, 1e-9);
+}
+
 // The direction the cameras read can flip (a finger seen end on): it ranks
 // candidates but does not veto the only one.
 TEST(FingertipTracker, AFlippedDirectionDoesNotBreakTheTrack) {
