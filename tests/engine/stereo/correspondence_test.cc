@@ -27,18 +27,23 @@ struct Rig {
   DisplayGeometry display;  // 520 x 325 mm
 };
 
-// A finger pointing down into the glass at 30 deg, its tip 10 mm over the
-// display: what the first two cameras detect (the third: nothing).
-std::vector<std::vector<ViewDetection>> TwoViews(const Rig& rig, const cv::Point3d& tip) {
-  const cv::Vec3d dir = cv::normalize(cv::Vec3d(0.3, 0.8, -0.55));
+// A finger pointing down into the glass at 30 deg (knuckle to tip).
+const cv::Vec3d kFingerDir = cv::normalize(cv::Vec3d(0.3, 0.8, -0.55));
+
+// What the first `cameras` cameras detect of that finger with its tip at
+// `tip` (the others: nothing).
+std::vector<std::vector<ViewDetection>> Views(const Rig& rig, const cv::Point3d& tip, int cameras) {
   std::vector<std::vector<ViewDetection>> det(3);
-  for (int c = 0; c < 2; ++c) {
+  for (int c = 0; c < cameras; ++c) {
     const cv::Point2d at = rig.models[c].Project(tip);
-    const cv::Point2d back = rig.models[c].Project(tip - cv::Point3d(dir * 20.0));
+    const cv::Point2d back = rig.models[c].Project(tip - cv::Point3d(kFingerDir * 20.0));
     det[c].push_back({at, std::atan2(at.y - back.y, at.x - back.x) * 180 / CV_PI, 1});
   }
   return det;
 }
+
+// ... seen by the first two cameras (the third: nothing).
+std::vector<std::vector<ViewDetection>> TwoViews(const Rig& rig, const cv::Point3d& tip) { return Views(rig, tip, 2); }
 
 TEST(Correspond, AThirdCameraShowingNoFingerWhereTheTipWouldBeRulesItOut) {
   Rig rig;
@@ -146,18 +151,12 @@ TEST(Correspond, ACameraThatCannotSeeThePointIsNotAsked) {
 TEST(Correspond, ThreeViewsDirectionOutweighsOneWrongImageDirection) {
   Rig rig;
   const cv::Point3d tip(200, 150, 10);
-  const cv::Vec3d dir = cv::normalize(cv::Vec3d(0.3, 0.8, -0.55));
-  std::vector<std::vector<ViewDetection>> det(3);
-  for (int c = 0; c < 3; ++c) {
-    const cv::Point2d at = rig.models[c].Project(tip);
-    const cv::Point2d back = rig.models[c].Project(tip - cv::Point3d(dir * 20.0));
-    det[c].push_back({at, std::atan2(at.y - back.y, at.x - back.x) * 180 / CV_PI, 1});
-  }
+  auto det = Views(rig, tip, 3);
   auto angle_deg = [&](const std::vector<std::vector<ViewDetection>>& d) {
     const auto tips = Correspond(rig.cams, d, rig.display, {}, CorrespondenceOptions{});
     EXPECT_EQ(tips.size(), 1u);
     if (tips.empty() || !tips[0].direction) return 180.0;
-    return std::acos(std::clamp(tips[0].direction->dot(dir), -1.0, 1.0)) * 180 / CV_PI;
+    return std::acos(std::clamp(tips[0].direction->dot(kFingerDir), -1.0, 1.0)) * 180 / CV_PI;
   };
   EXPECT_LT(angle_deg(det), 0.1);
   det[0][0].yaw_deg += 25;

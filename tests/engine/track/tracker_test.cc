@@ -264,14 +264,20 @@ TEST(FingertipTracker, ALostIdIsForgottenWhenTimeGoesBack) {
 
 // The scorer names each id switch: the frame, the ground-truth tip, and the
 // track ids before and after (also across frames where it was not matched).
-TEST(TrackScorer, NamesEachIdSwitch) {
+// A scorer of one ground-truth tip (id 7, on the glass at x 100, y 50,
+// pitch 45) over `frames` frames, seen by two cameras.
+TrackScorer OneTipScorer(int frames, double yaw_deg) {
   std::vector<GroundTruthTipRow> truth;
   std::vector<GroundTruthViewRow> views;
-  for (int f = 0; f < 6; ++f) {
-    truth.push_back({f, 7, 100, 50, 0, 90, 45, true});
+  for (int f = 0; f < frames; ++f) {
+    truth.push_back({f, 7, 100, 50, 0, yaw_deg, 45, true});
     for (const char* c : {"cam0", "cam1"}) views.push_back({f, c, 7, 10, 10, false});
   }
-  TrackScorer scorer(truth, views);
+  return TrackScorer(truth, views);
+}
+
+TEST(TrackScorer, NamesEachIdSwitch) {
+  TrackScorer scorer = OneTipScorer(6, 90);
   auto at = [](int id, double x) {
     TrackedTip t;
     t.id = id;
@@ -300,13 +306,7 @@ TEST(TrackScorer, NamesEachIdSwitch) {
 // on the circle (170 against -170 is 20 deg off), tracks without a
 // direction not counted.
 TEST(TrackScorer, ScoresTheTracksDirection) {
-  std::vector<GroundTruthTipRow> truth;
-  std::vector<GroundTruthViewRow> views;
-  for (int f = 0; f < 3; ++f) {
-    truth.push_back({f, 7, 100, 50, 0, 170, 45, true});
-    for (const char* c : {"cam0", "cam1"}) views.push_back({f, c, 7, 10, 10, false});
-  }
-  TrackScorer scorer(truth, views);
+  TrackScorer scorer = OneTipScorer(3, 170);
   auto at = [](double yaw, double pitch, bool has_direction) {
     TrackedTip t;
     t.position = {100, 50, 0};
