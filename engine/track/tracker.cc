@@ -32,7 +32,7 @@ const TrackerOptionInfo kTable[] = {
     {"single_view_drift_mm", "mm", "A track follows a sight line only while its speed along it, times how long since it was last seen in 3D, stays within this: motion along a camera's line of sight does not show in that camera (0: off)", &O::single_view_drift_mm, 0, 1000},
     {"min_separation_mm", "mm", "Two fingertips closer than this are one tip seen twice (a finger is about 16 mm thick; correspondence offers a second hypothesis of one tip up to about 12 mm off)", &O::min_separation_mm, 0, 50},
     {"min_stack_mm", "mm", "... and a fingertip right above another is this much higher: two cameras' detections up a finger's shaft meet in a ghost 15-20 mm over its tip (0: min_separation_mm alone)", &O::min_stack_mm, 0, 100},
-    {"hand_behind_min_mm", "mm", "No new track is started where a tracked finger's hand is (the fist or palm behind its knuckle: its round lower end, which two cameras see, is no fingertip): from this far behind the finger's tip, along its yaw over the glass,", &O::hand_behind_min_mm, 0, 500},
+    {"hand_behind_min_mm", "mm", "No new track is started, and a young one ends, where a tracked finger's hand is (the fist or palm behind its knuckle: its round lower end, which two cameras see, is no fingertip): from this far behind the finger's tip, along its yaw over the glass,", &O::hand_behind_min_mm, 0, 500},
     {"hand_behind_max_mm", "mm", "... to this far (0: off),", &O::hand_behind_max_mm, 0, 500},
     {"hand_side_mm", "mm", "... within this far to either side of the finger's line,", &O::hand_side_mm, 0, 200},
     {"hand_rise_mm", "mm", "... and at least this much higher than its tip (a hand stands over the glass where its finger touches or hovers)", &O::hand_rise_mm, -100, 100},

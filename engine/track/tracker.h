@@ -7,10 +7,11 @@
 // and touch/hover from the height above the glass with hysteresis so a touch
 // does not flicker. A new track is reported once seen in frames in a row or
 // by three cameras at once; two tips closer than a finger's thickness (or
-// one right above another) are one. A finger lost for longer than a gap is
-// bridged (hidden from all but one camera) and found again near where it
-// was keeps its id: a new track, when first reported, takes the id of the
-// nearest track lost there within a few seconds.
+// one right above another) are one, and none starts in the hand behind a
+// tracked finger's knuckle (its fist ends round too). A finger lost for
+// longer than a gap is bridged (hidden from all but one camera) and found
+// again near where it was keeps its id: a new track, when first reported,
+// takes the id of the nearest track lost there within a few seconds.
 
 #include <optional>
 #include <span>
@@ -46,7 +47,7 @@ struct TrackerOptions {
   double single_view_drift_mm = 8;    // a track follows a sight line only while its speed along it, times how long since it was seen in 3D, stays within this (the line hides that motion; 0: off)
   double min_separation_mm = 15;  // two fingertips' lowest points are further apart (a finger is ~16 mm thick): closer is one tip seen twice
   double min_stack_mm = 20;       // ... and one tip right above another (within min_separation sideways) is further up than this
-  double hand_behind_min_mm = 50;  // no new track where a tracked finger's hand is: from this far behind its tip (along its yaw, over the glass),
+  double hand_behind_min_mm = 50;  // no new (and no young) track where a tracked finger's hand is: from this far behind its tip (along its yaw, over the glass),
   double hand_behind_max_mm = 140; // ... to this far (0: off),
   double hand_side_mm = 40;        // ... this far to either side of its line,
   double hand_rise_mm = 8;         // ... and this much higher than its tip or more
