@@ -36,7 +36,8 @@ const TrackerOptionInfo kTable[] = {
     {"hand_behind_max_mm", "mm", "... to this far (0: off),", &O::hand_behind_max_mm, 0, 500},
     {"hand_side_mm", "mm", "... within this far to either side of the finger's line,", &O::hand_side_mm, 0, 200},
     {"hand_rise_mm", "mm", "... and at least this much higher than its tip (a hand stands over the glass where its finger touches or hovers)", &O::hand_rise_mm, -100, 100},
-    {"hand_min_hits", "frames", "... behind a track seen in 3D this many frames and this frame (its yaw settled)", &O::hand_min_hits, 0, 1000},
+    {"hand_min_hits", "frames", "... behind a track seen in 3D this many frames and this frame (its yaw settled),", &O::hand_min_hits, 0, 1000},
+    {"hand_max_pitch_deg", "deg", "... whose finger points down into the glass at most this steeply (a steeper finger's hand stands above its tip, and its yaw says little)", &O::hand_max_pitch_deg, 0, 90},
     {"revive_max_s", "s", "A finger lost (hidden, missed) and found again within this long near where it was keeps its id: a new track, when first reported, takes the id of the nearest such lost track (0: off)", &O::revive_max_s, 0, 60},
     {"revive_gate_mm", "mm", "... if it appears within this distance of where that track was last seen, plus", &O::revive_gate_mm, 0, 200},
     {"revive_speed_mm_s", "mm/s", "... this much for each second it was gone (it moved while hidden),", &O::revive_speed_mm_s, 0, 2000},
@@ -308,7 +309,7 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     if (options_.hand_behind_max_mm <= 0) return false;
     for (const Track& t : tracks_) {
       if (&t == self || t.hits < options_.hand_min_hits || !t.tip.has_direction || t.tip.missed_frames > 0 ||
-          t.single_view_frames > 0)
+          t.single_view_frames > 0 || t.tip.pitch_deg > options_.hand_max_pitch_deg)
         continue;
       const double yaw = t.tip.yaw_deg * CV_PI / 180, vx = p.x - t.tip.position.x, vy = p.y - t.tip.position.y;
       const double behind = -(vx * std::cos(yaw) + vy * std::sin(yaw)), side = std::abs(vy * std::cos(yaw) - vx * std::sin(yaw));

@@ -51,7 +51,8 @@ struct TrackerOptions {
   double hand_behind_max_mm = 140; // ... to this far (0: off),
   double hand_side_mm = 40;        // ... this far to either side of its line,
   double hand_rise_mm = 8;         // ... and this much higher than its tip or more
-  double hand_min_hits = 10;       // ... behind a track seen in 3D this many frames, and now
+  double hand_min_hits = 10;       // ... behind a track seen in 3D this many frames, and now,
+  double hand_max_pitch_deg = 70;  // ... pointing down at most this steeply (a steeper finger's hand is above it)
   double revive_max_s = 10;       // a new track takes the id of one lost at most this long ago nearby (0: off)
   double revive_gate_mm = 20;     // ... lost this near its first position, plus
   double revive_speed_mm_s = 100; // ... this much per second it was gone,

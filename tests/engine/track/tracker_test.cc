@@ -514,11 +514,12 @@ TEST(FingertipTracker, ConfirmationNeedsFramesInARow) {
 // 20-40 frames, 80-110 mm behind a tracked finger's tip and 10-30 mm higher.
 // No track starts there, nor lives on there young; a tip as far ahead of the
 // finger, or beside it, is another finger's.
-std::size_t MostTracksWithATipAt(TrackerOptions options, double x, double y, double z) {
+std::size_t MostTracksWithATipAt(TrackerOptions options, double x, double y, double z, double pitch_deg = 45) {
   FingertipTracker tracker(options);
   std::size_t most = 0;
   for (int f = 0; f < 30; ++f) {
     std::vector<stereo::Fingertip3d> m = {Tip(300, 150, 0, 90)};  // pointing along +y
+    m[0].direction = DirectionFromAngles(90, pitch_deg);
     if (f >= 15) m.push_back(Tip(x, y, z, -60));
     most = std::max(most, tracker.Update(f / 30.0, m).size());
   }
@@ -530,9 +531,13 @@ TEST(FingertipTracker, NoTrackStartsInATrackedFingersHand) {
   EXPECT_EQ(MostTracksWithATipAt({}, 310, 240, 25), 2u);  // as far ahead: another finger
   EXPECT_EQ(MostTracksWithATipAt({}, 390, 150, 25), 2u);  // beside it
   EXPECT_EQ(MostTracksWithATipAt({}, 310, 60, 2), 2u);    // behind, but on the glass: no hand there
+  EXPECT_EQ(MostTracksWithATipAt({}, 310, 60, 25, 80), 2u);  // the finger points nearly straight down: its hand is above it
   TrackerOptions off;
   off.hand_behind_max_mm = 0;
   EXPECT_EQ(MostTracksWithATipAt(off, 310, 60, 25), 2u);
+  TrackerOptions any_pitch;
+  any_pitch.hand_max_pitch_deg = 90;
+  EXPECT_EQ(MostTracksWithATipAt(any_pitch, 310, 60, 25, 80), 1u);
 }
 
 TEST(FingertipTracker, AYoungTrackInAFingersHandEnds) {
