@@ -1398,10 +1398,6 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     Detection d;
     d.tip_px = tip;
     d.window = static_cast<int>(st.rois.size()) - 1;
-    double m = 0.5 * (left.m + right.m);
-    if (options_.axis_widths > 0)
-      if (const auto axis = AreaAxisSlope(fill->mask, fill->bottom.y - roi.y, width_px, options_.axis_widths)) m = *axis;
-    d.yaw_deg = std::atan2(1.0, m) * 180.0 / CV_PI;
     d.width_px = width_px;
     const double pair_cost = finger.from_cup || finger.unreflected || finger.from_track ? 1.0
                                              : st.low_pairs[finger.left_pair].cost + st.low_pairs[finger.right_pair].cost;
@@ -1413,6 +1409,11 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     if (d.score < options_.min_score) continue;
     outcome = WindowOutcome::kFlatEnd;
     if (flat && !RoundEndUnder(edges, fill->bottom - cv::Point2d(roi.tl()), fill->widest_px, options_.flat_cup_rise)) continue;
+    // The image direction, once the tip is kept: its area's midline, else its edges' mean slope.
+    double m = 0.5 * (left.m + right.m);
+    if (options_.axis_widths > 0)
+      if (const auto axis = AreaAxisSlope(fill->mask, fill->bottom.y - roi.y, width_px, options_.axis_widths)) m = *axis;
+    d.yaw_deg = std::atan2(1.0, m) * 180.0 / CV_PI;
     outcome = WindowOutcome::kTip;
     st.detections.push_back(d);
   }

@@ -64,6 +64,16 @@ cv::Vec3d DirectionFromAngles(double yaw_deg, double pitch_deg) {
   return {std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), -std::sin(pitch)};
 }
 
+namespace {
+// The angle (deg) between a measured 3D direction and a track's, not their
+// yaws: a steep finger's yaw is ill-defined (a few degrees of tilt swing it
+// by tens).
+double DegreesOff(const cv::Vec3d& dir, const TrackedTip& tip) {
+  const double cosine = std::clamp(dir.dot(DirectionFromAngles(tip.yaw_deg, tip.pitch_deg)), -1.0, 1.0);
+  return std::acos(cosine) * 180 / CV_PI;
+}
+}  // namespace
+
 double ImageYawDeg(const CameraModel& camera, const cv::Point3d& tip, const cv::Vec3d& dir) {
   const cv::Point2d k = camera.Project(tip - 20 * cv::Point3d(dir[0], dir[1], dir[2])), t = camera.Project(tip);
   return std::atan2(t.y - k.y, t.x - k.x) * 180 / CV_PI;
@@ -100,13 +110,8 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
       double d = std::min(cv::norm(cv::Vec3d(meas[m].point_in_display - pred[t])),
                           cv::norm(cv::Vec3d(meas[m].point_in_display - tracks_[t].tip.position)));
       const double distance = d;
-      if (meas[m].direction && tracks_[t].tip.has_direction) {
-        // The angle between the two 3D directions, not their yaws: a steep
-        // finger's yaw is ill-defined (a few degrees of tilt swing it by tens).
-        const cv::Vec3d td = DirectionFromAngles(tracks_[t].tip.yaw_deg, tracks_[t].tip.pitch_deg);
-        const double cosine = std::clamp(meas[m].direction->dot(td), -1.0, 1.0);
-        d += options_.angle_weight_mm_per_deg * std::min(90.0, std::acos(cosine) * 180 / CV_PI);
-      }
+      if (meas[m].direction && tracks_[t].tip.has_direction)
+        d += options_.angle_weight_mm_per_deg * std::min(90.0, DegreesOff(*meas[m].direction, tracks_[t].tip));
       // The gate is on position alone: the direction only ranks candidates
       // (image yaw is noisy and sometimes flips; as a veto it broke tracks).
       if (distance <= options_.gate_mm) cost[t][m] = d;
@@ -263,8 +268,7 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
         // track's is more often a view's wrong image direction than the
         // finger turning (a finger turns a few degrees a frame): it moves
         // the track's only a little.
-        const double off = std::acos(std::clamp(m.direction->dot(DirectionFromAngles(tr.tip.yaw_deg, tr.tip.pitch_deg)), -1.0, 1.0)) * 180 / CV_PI;
-        const double wa = off > options_.direction_outlier_deg ? a * options_.direction_outlier_weight : a;
+        const double wa = DegreesOff(*m.direction, tr.tip) > options_.direction_outlier_deg ? a * options_.direction_outlier_weight : a;
         const double d = std::fmod(yaw - tr.tip.yaw_deg + 540.0, 360.0) - 180.0;
         tr.tip.yaw_deg = std::fmod(tr.tip.yaw_deg + wa * d + 540.0, 360.0) - 180.0;
         tr.tip.pitch_deg = tr.tip.pitch_deg * (1 - wa) + pitch * wa;
