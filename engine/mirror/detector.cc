@@ -599,6 +599,28 @@ void DropReflectionEnds(std::vector<Detection>& detections, const MirrorGeometry
   detections.resize(n);
 }
 
+std::vector<Detection> OnePerFingertip(std::vector<Detection> detections, const std::vector<cv::Rect>& rois,
+                                       const std::vector<cv::Mat>& areas, const DetectorOptions& o) {
+  // Lowest first: a finger's tip is its lowest point, and the area of the
+  // same finger stopped higher up (at a shading edge, a band behind) is not.
+  std::sort(detections.begin(), detections.end(),
+            [](const Detection& a, const Detection& b) { return a.tip_px.y > b.tip_px.y; });
+  std::vector<Detection> kept;
+  for (const auto& d : detections) {
+    bool same = false;
+    for (const auto& k : kept) {
+      same |= cv::norm(k.tip_px - d.tip_px) < 0.5 * std::max(k.width_px, d.width_px);
+      if (o.tip_in_area_drops > 0.5 && k.window >= 0 && static_cast<size_t>(k.window) < areas.size()) {
+        const cv::Mat& area = areas[k.window];
+        const cv::Point p = cv::Point(cvRound(d.tip_px.x), cvRound(d.tip_px.y)) - rois[k.window].tl();
+        same |= p.x >= 0 && p.y >= 0 && p.x < area.cols && p.y < area.rows && area.at<uint8_t>(p) != 0;
+      }
+    }
+    if (!same) kept.push_back(d);
+  }
+  return kept;
+}
+
 void SkinMask(const cv::Mat& bgr, const DetectorOptions& o, cv::Mat& out) {
   CV_Assert(bgr.type() == CV_8UC3);
   out.create(bgr.size(), CV_8U);
@@ -1417,19 +1439,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     outcome = WindowOutcome::kTip;
     st.detections.push_back(d);
   }
-  // One detection per fingertip: windows overlap (and a single edge is tried
-  // on both sides).
-  // Among detections within half a finger's width of each other keep the
-  // lowest: a finger's tip is its lowest point, and the area of the same
-  // finger stopped higher up (at a shading edge, a band behind) is not.
-  std::sort(st.detections.begin(), st.detections.end(),
-            [](const Detection& a, const Detection& b) { return a.tip_px.y > b.tip_px.y; });
-  std::vector<Detection> kept;
-  for (const auto& d : st.detections) {
-    bool near = false;
-    for (const auto& k : kept) near |= cv::norm(k.tip_px - d.tip_px) < 0.5 * std::max(k.width_px, d.width_px);
-    if (!near) kept.push_back(d);
-  }
+  std::vector<Detection> kept = OnePerFingertip(std::move(st.detections), st.rois, st.roi_fill, options_);
   if (geometry) DropReflectionEnds(kept, *geometry, options_);
   st.detections = std::move(kept);
   st.stage_ms[static_cast<int>(Stage::kTips)] = MsSince(t_tips);

@@ -201,6 +201,15 @@ double EdgeSupport(const cv::Mat& mask, cv::Point origin, const EdgeLine& edge, 
 // 23%), the area's midline for 12% (16%). None with too few rows.
 std::optional<double> AreaAxisSlope(const cv::Mat& area, double bottom_y, double width_px, double widths);
 
+// One detection per fingertip: windows overlap (and a single edge is tried
+// on both sides). Lowest first, a detection is dropped when it lies within
+// half a finger's width of one kept, or (tip_in_area_drops) inside a kept
+// one's area (areas[k.window], the window rois[k.window]'s fill mask): the
+// same finger's area stopped higher up by an edge across it (a band
+// behind meeting its outline) that the lower one's area grew past.
+std::vector<Detection> OnePerFingertip(std::vector<Detection> detections, const std::vector<cv::Rect>& rois,
+                                       const std::vector<cv::Mat>& areas, const DetectorOptions& o);
+
 // A finger's reflection runs on below its tip, the finger mirrored about
 // the glass, and where it ends (its far end, or where the reflected hand
 // cuts it) it is round as well: two cameras' such ends can meet in a ghost

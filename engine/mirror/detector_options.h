@@ -70,6 +70,7 @@ struct DetectorOptions {
   double min_finger_width_mm = 8;      // a finger's width between its two edges
   double max_finger_width_mm = 26;
   double min_score = 0.35;             // detections below this confidence are dropped
+  double tip_in_area_drops = 1;        // 1: a tip inside a lower tip's area is that finger's, stopped higher: dropped
   double reflection_end_min_widths = 2.5; // a tip this many of another's widths down that one's reflection is the reflection's far end (0: off)
   double reflection_end_max_widths = 8;   // ... and at most this many
   double reflection_end_across_widths = 0.4;  // ... within this many widths of the reflection's axis

@@ -65,8 +65,9 @@ TEST(CameraDetector, DISABLED_FindsSimulatedFingertips) {
 }
 
 // What the pipeline does reach today, as a floor that catches a regression:
-// on the default simulated session recall 0.969, precision 0.760, median
-// 0.97 px (round 21; 0.759 before the image direction came from the area;
+// on the default simulated session recall 0.969, precision 0.779, median
+// 0.97 px (round 22; 0.760 before a tip inside a lower tip's area was
+// dropped; 0.759 before the image direction came from the area;
 // 0.957, 0.758, 0.99 px before the area was cut where its
 // colour turns from the finger's; 0.947, 0.77, 0.99 px in round 16;
 // 0.952, 0.72 before an end as wide as the area's own widest row
@@ -88,7 +89,7 @@ TEST(CameraDetector, HoldsItsMeasuredAccuracyOnTheDefaultSession) {
   DetectionScore s = RunSession(session, false);
   std::printf("recall %.3f precision %.3f median %.2f px\n", s.Recall(), s.Precision(), s.MedianErrorPx());
   EXPECT_GE(s.Recall(), 0.93);
-  EXPECT_GE(s.Precision(), 0.75);
+  EXPECT_GE(s.Precision(), 0.77);
   EXPECT_LE(s.MedianErrorPx(), 1.05);
 }
 
@@ -98,7 +99,9 @@ TEST(CameraDetector, HoldsItsMeasuredAccuracyOnTheDefaultSession) {
 // under it (flat_cup_rise) the tip counts: measured recall 0.761 -> 0.776,
 // precision 0.663 -> 0.667 (9 more of 615 visible tips found, as many false).
 // Since round 20's cut where the area's colour turns from the finger's
-// (end_chroma): 0.782 -> 0.802, 0.677 -> 0.680 (12 more found, 3 more false).
+// (end_chroma): 0.782 -> 0.802, 0.677 -> 0.680 (12 more found, 3 more false);
+// since round 22's drop of a tip inside a lower one's area: 0.780 -> 0.800,
+// 0.685 -> 0.687.
 TEST(CameraDetector, AFingerWiderThanItsCorridorStillEndsRound) {
   const std::string session = (testing::TempDir() / "three").string();
   sim::MirrorSessionOptions so;

@@ -168,6 +168,43 @@ TEST(CameraDetectorWindows, AnUprightEdgeBeyondTheDisplayIsTheSceneNotAHoveringF
   EXPECT_FALSE(HoverWindowAtBarEnd(g, hover, 20, o)) << "without hover-volume windows";
 }
 
+// One finger, found twice: its area grown from the tip up to the top of its
+// window, and a tip 25 px up it (beyond half its width) where another
+// window's area stopped at an edge across the finger. The higher one lies
+// inside the lower one's area and is dropped, in either order; a tip as
+// high beside the finger (another finger's) is kept, and so is the higher
+// one with the rule off.
+TEST(OnePerFingertip, ATipInsideALowerTipsAreaIsThatFingers) {
+  const std::vector<cv::Rect> rois = {cv::Rect(70, 60, 60, 100), cv::Rect(80, 50, 50, 90)};
+  std::vector<cv::Mat> areas = {cv::Mat::zeros(rois[0].size(), CV_8U), cv::Mat::zeros(rois[1].size(), CV_8U)};
+  // The finger: 20 px wide (x 90..109), from the window's top to its round end at y 150.
+  cv::rectangle(areas[0], cv::Rect(90, 60, 20, 80) - rois[0].tl(), cv::Scalar(255), cv::FILLED);
+  cv::circle(areas[0], cv::Point(100, 140) - rois[0].tl(), 10, cv::Scalar(255), cv::FILLED);
+  cv::rectangle(areas[1], cv::Rect(90, 50, 20, 75) - rois[1].tl(), cv::Scalar(255), cv::FILLED);
+  Detection low, high;
+  low.tip_px = {100, 150};
+  low.width_px = 20;
+  low.window = 0;
+  high.tip_px = {103, 125};
+  high.width_px = 20;
+  high.window = 1;
+  ASSERT_GT(cv::norm(high.tip_px - low.tip_px), 0.5 * low.width_px) << "the test's tips must be too far apart for the width rule";
+  const DetectorOptions o;
+  const auto kept = OnePerFingertip({high, low}, rois, areas, o);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(kept[0].tip_px, low.tip_px);
+  EXPECT_EQ(OnePerFingertip({low, high}, rois, areas, o).size(), 1u) << "in either order";
+  Detection beside = high;
+  beside.tip_px.x = 125;  // right of the finger's area
+  EXPECT_EQ(OnePerFingertip({low, beside}, rois, areas, o).size(), 2u);
+  DetectorOptions off;
+  off.tip_in_area_drops = 0;
+  EXPECT_EQ(OnePerFingertip({low, high}, rois, areas, off).size(), 2u);
+  Detection near = high;
+  near.tip_px = {102, 142};  // within half a width: the same tip, whatever the areas
+  EXPECT_EQ(OnePerFingertip({low, near}, rois, areas, off).size(), 1u);
+}
+
 // A finger touching the glass, slanted (it points 40 deg off the line to the
 // camera and 45 deg down), as each camera of the default rig projects it: its
 // tip, and the far end of its reflection (the mirror image of a point 60 mm
