@@ -610,9 +610,10 @@ std::vector<Detection> OnePerFingertip(std::vector<Detection> detections, const 
     bool same = false;
     for (const auto& k : kept) {
       same |= cv::norm(k.tip_px - d.tip_px) < 0.5 * std::max(k.width_px, d.width_px);
-      if (o.tip_in_area_drops > 0.5 && k.window >= 0 && static_cast<size_t>(k.window) < areas.size()) {
-        const cv::Mat& area = areas[k.window];
-        const cv::Point p = cv::Point(cvRound(d.tip_px.x), cvRound(d.tip_px.y)) - rois[k.window].tl();
+      const size_t w = static_cast<size_t>(k.window);  // k.window < 0: no area (wraps past the sizes)
+      if (o.tip_in_area_drops > 0.5 && w < areas.size() && w < rois.size()) {
+        const cv::Mat& area = areas[w];
+        const cv::Point p = cv::Point(cvRound(d.tip_px.x), cvRound(d.tip_px.y)) - rois[w].tl();
         same |= p.x >= 0 && p.y >= 0 && p.x < area.cols && p.y < area.rows && area.at<uint8_t>(p) != 0;
       }
     }

@@ -203,6 +203,9 @@ TEST(OnePerFingertip, ATipInsideALowerTipsAreaIsThatFingers) {
   Detection near = high;
   near.tip_px = {102, 142};  // within half a width: the same tip, whatever the areas
   EXPECT_EQ(OnePerFingertip({low, near}, rois, areas, off).size(), 1u);
+  Detection no_window = low;
+  no_window.window = -1;  // a detection from no window has no area to hold another
+  EXPECT_EQ(OnePerFingertip({no_window, high}, rois, areas, o).size(), 2u);
 }
 
 // A finger touching the glass, slanted (it points 40 deg off the line to the
