@@ -605,20 +605,18 @@ std::vector<Detection> OnePerFingertip(std::vector<Detection> detections, const 
   // same finger stopped higher up (at a shading edge, a band behind) is not.
   std::sort(detections.begin(), detections.end(),
             [](const Detection& a, const Detection& b) { return a.tip_px.y > b.tip_px.y; });
+  // Whether d, higher, is the finger kept as k.
+  auto same_finger = [&](const Detection& k, const Detection& d) {
+    if (cv::norm(k.tip_px - d.tip_px) < 0.5 * std::max(k.width_px, d.width_px)) return true;
+    const size_t w = static_cast<size_t>(k.window);  // k.window < 0: no area (wraps past the sizes)
+    if (o.tip_in_area_drops <= 0.5 || w >= areas.size() || w >= rois.size()) return false;
+    const cv::Mat& area = areas[w];
+    const cv::Point p = cv::Point(cvRound(d.tip_px.x), cvRound(d.tip_px.y)) - rois[w].tl();
+    return p.x >= 0 && p.y >= 0 && p.x < area.cols && p.y < area.rows && area.at<uint8_t>(p) != 0;
+  };
   std::vector<Detection> kept;
-  for (const auto& d : detections) {
-    bool same = false;
-    for (const auto& k : kept) {
-      same |= cv::norm(k.tip_px - d.tip_px) < 0.5 * std::max(k.width_px, d.width_px);
-      const size_t w = static_cast<size_t>(k.window);  // k.window < 0: no area (wraps past the sizes)
-      if (o.tip_in_area_drops > 0.5 && w < areas.size() && w < rois.size()) {
-        const cv::Mat& area = areas[w];
-        const cv::Point p = cv::Point(cvRound(d.tip_px.x), cvRound(d.tip_px.y)) - rois[w].tl();
-        same |= p.x >= 0 && p.y >= 0 && p.x < area.cols && p.y < area.rows && area.at<uint8_t>(p) != 0;
-      }
-    }
-    if (!same) kept.push_back(d);
-  }
+  for (const auto& d : detections)
+    if (std::none_of(kept.begin(), kept.end(), [&](const Detection& k) { return same_finger(k, d); })) kept.push_back(d);
   return kept;
 }
 
