@@ -420,9 +420,10 @@ bool CutAtColourChange(const cv::Mat& window, cv::Mat& mask, const cv::Rect& roi
   auto row_sum = [&](int y, cv::Scalar& sum) {
     const uint8_t* m = inside.ptr<uint8_t>(y);
     const cv::Vec3b* w = window.ptr<cv::Vec3b>(y);
-    int n = 0;
+    int n = 0, s0 = 0, s1 = 0, s2 = 0;  // whole numbers: the same sums as in double, added faster
     for (int x = box.x; x < box.x + box.width; ++x)
-      if (m[x] == 255) sum += cv::Scalar(w[x][0], w[x][1], w[x][2]), ++n;
+      if (m[x] == 255) s0 += w[x][0], s1 += w[x][1], s2 += w[x][2], ++n;
+    sum += cv::Scalar(s0, s1, s2);
     return n;
   };
   cv::Scalar body_sum;
@@ -485,8 +486,10 @@ int CountValue(const cv::Mat& mask, int row, int value, int x0 = 0, int x1 = -1)
 
 std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
                                const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step,
-                               const cv::Mat& skin, double merge_chroma, WindowOutcome* why, double end_chroma) {
+                               const cv::Mat& skin, double merge_chroma, WindowOutcome* why, double end_chroma,
+                               const cv::Mat& mask_out) {
   CV_Assert(skin.empty() || (skin.type() == CV_8U && skin.size() == window.size()));
+  CV_Assert(mask_out.empty() || (mask_out.type() == CV_8U && mask_out.size() == window.size()));
   auto fail = [why](WindowOutcome o) {
     if (why) *why = o;
     return std::nullopt;
@@ -548,7 +551,12 @@ std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, cons
   const int col = std::clamp(cvRound(sum_x / n), 0, roi.width - 1);
   const double y_step = waist ? bottom_row + 0.5 : dy.empty() ? bottom_row + 1.0 : StepBelow(dy, bottom_row, col);
   fill.bottom = cv::Point2d(sum_x / n + roi.x, y_step + roi.y);
-  fill.mask = mask(Inner(roi)) == 255;
+  fill.mask = mask_out.empty() ? cv::Mat(window.size(), CV_8U) : mask_out;
+  for (int y = 0; y < roi.height; ++y) {
+    const uint8_t* m = mask.ptr<uint8_t>(y + 1) + 1;
+    uint8_t* o = fill.mask.ptr<uint8_t>(y);
+    for (int x = 0; x < roi.width; ++x) o[x] = m[x] == 255 ? 255 : 0;
+  }
   return fill;
 }
 
@@ -795,10 +803,10 @@ namespace {
 // The windows in groups that share pixels: the boxes around each group,
 // merged until no two boxes overlap (a group's box can reach a window of
 // another group).
-std::vector<cv::Rect> WindowGroups(const std::vector<LowResFinger>& fingers) {
+std::vector<cv::Rect> WindowGroups(const std::vector<cv::Rect>& windows) {
   std::vector<cv::Rect> boxes;
-  for (const LowResFinger& f : fingers)
-    if (f.roi.area() > 0) boxes.push_back(f.roi);
+  for (const cv::Rect& r : windows)
+    if (r.area() > 0) boxes.push_back(r);
   for (bool merged = true; merged;) {
     merged = false;
     for (size_t i = 0; i < boxes.size() && !merged; ++i)
@@ -1259,7 +1267,9 @@ void CameraDetector::HighRes(const cv::Mat& image) {
   // gradients and Canny once over each group of overlapping windows (the
   // box around the group), each window a view. Groups, not one box around
   // all: two hands far apart leave most of the frame between them.
-  const std::vector<cv::Rect> groups = WindowGroups(st.low_fingers);
+  std::vector<cv::Rect> windows;
+  for (const LowResFinger& f : st.low_fingers) windows.push_back(f.roi);
+  const std::vector<cv::Rect> groups = WindowGroups(windows);
   const double canny_low = options_.canny_low_grey * kSobelPerGrey, canny_high = options_.canny_high_grey * kSobelPerGrey;
   // In the detector's full-frame buffers (no allocation, no fresh pages, once
   // the first frame has sized them); the groups are disjoint.
@@ -1282,37 +1292,73 @@ void CameraDetector::HighRes(const cv::Mat& image) {
   for (size_t k = 0; k < all_lines.size(); ++k) all_angles[k] = all_lines[k].AngleDeg();
   st.stage_ms[static_cast<int>(Stage::kHighResEdges)] = MsSince(t_edges);
   const auto t_tips = Clock::now();
-  for (const LowResFinger& finger : st.low_fingers) {
+  // A noisy sensor: Canny would mark the noise and break the finger's area
+  // apart. Each window estimates the noise from its gradients (median
+  // |dI/dx| of a flat image with noise sigma is 2.34 sigma in Sobel units);
+  // above max_noise_grey it looks at the image through a 3x3 median, which
+  // keeps the finger's outline sharp (a Gaussian blur measured far worse:
+  // the area then leaks through softened outlines). The smoothed image, its
+  // gradients, Canny, skin and lines are made once per group, when its first
+  // noisy window needs them, like the unsmoothed ones, over the boxes of the
+  // groups the noisy windows make among themselves (a window of its own
+  // each, as before round 23, smoothed the pixels that windows share once per
+  // window: at sensor noise 5 half of the detector's time).
+  std::vector<char> noisy(st.low_fingers.size(), 0);
+  std::vector<cv::Rect> noisy_windows;
+  for (size_t i = 0; i < st.low_fingers.size(); ++i)
+    if ((noisy[i] = MedianAbs(b.box_dx(st.low_fingers[i].roi)) / 2.34 > options_.max_noise_grey))
+      noisy_windows.push_back(st.low_fingers[i].roi);
+  const std::vector<cv::Rect> noisy_groups = WindowGroups(noisy_windows);
+  struct Smoothed {
+    bool made = false;
+    std::vector<EdgeLine> lines;  // long enough to refine an edge with
+    std::vector<double> angles;
+  };
+  std::vector<Smoothed> smoothed(noisy_groups.size());
+  auto smoothed_group = [&](size_t k) -> const Smoothed& {
+    Smoothed& s = smoothed[k];
+    if (s.made) return s;
+    s.made = true;
+    const cv::Rect& g = noisy_groups[k];
+    if (b.smooth_bgr.size() != image.size() || b.smooth_bgr.type() != image.type()) b.smooth_bgr.create(image.size(), image.type());
+    for (cv::Mat* m : {&b.smooth_grey, &b.smooth_edges, &b.smooth_skin}) m->create(image.size(), CV_8U);
+    for (cv::Mat* m : {&b.smooth_dx, &b.smooth_dy}) m->create(image.size(), CV_16S);
+    cv::Mat bgr = b.smooth_bgr(g), grey = b.smooth_grey(g), dx = b.smooth_dx(g), dy = b.smooth_dy(g),
+            edges = b.smooth_edges(g), skin_view = b.smooth_skin(g);
+    cv::medianBlur(image(g), bgr, 3);
+    if (bgr.channels() == 3)
+      cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+    else
+      bgr.copyTo(grey);
+    GradientsAndCanny(grey, canny_low, canny_high, dx, dy, edges, b.canny, b.sobel_rows);
+    if (skin) SkinMask(bgr, options_, skin_view);
+    for (const EdgeLine& l : CannyLines(edges, dx, g.tl(), lo, jo, geometry, options_.max_slope_deg))
+      if (l.y1 - l.y0 >= lo.min_rows) s.lines.push_back(l), s.angles.push_back(l.AngleDeg());
+    return s;
+  };
+  // Every window's area in one buffer, sized once per frame (no allocation
+  // per window once the frames' sizes settle).
+  size_t area_offset = 0;
+  {
+    size_t total = 0;
+    for (const LowResFinger& finger : st.low_fingers) total += static_cast<size_t>(std::max(0, finger.roi.area()));
+    if (b.areas.size() < total) b.areas.resize(total);
+  }
+  for (size_t i = 0; i < st.low_fingers.size(); ++i) {
+    const LowResFinger& finger = st.low_fingers[i];
     const cv::Rect& roi = finger.roi;
     cv::Mat dx = b.box_dx(roi), dy = b.box_dy(roi), edges = b.box_edges(roi), window = image(roi);
     cv::Mat window_skin = skin ? b.box_skin(roi) : cv::Mat();
-    // A noisy sensor: Canny would mark the noise and break the finger's area
-    // apart. Estimate the noise from the window (median |dI/dx| of a flat
-    // image with noise sigma is 2.34 sigma in Sobel units) and take a 3x3
-    // median first: it keeps the finger's outline sharp (a Gaussian blur
-    // measured far worse: the area then leaks through softened outlines).
-    const double noise = MedianAbs(dx) / 2.34;
     const std::vector<EdgeLine>* lines = &all_lines;
     const std::vector<double>* angles = &all_angles;
-    std::vector<EdgeLine> own_lines;  // of a smoothed window
-    std::vector<double> own_angles;
-    if (noise > options_.max_noise_grey) {
-      // Into a window of its own: `window` is a view of the frame.
-      cv::Mat smoothed, grey;
-      cv::medianBlur(image(roi), smoothed, 3);
-      window = smoothed;
-      if (window.channels() == 3)
-        cv::cvtColor(window, grey, cv::COLOR_BGR2GRAY);
-      else
-        grey = window;
-      // Not into the box's buffers: other windows share them.
-      dx = cv::Mat(), dy = cv::Mat(), edges = cv::Mat(), window_skin = cv::Mat();
-      GradientsAndCanny(grey, canny_low, canny_high, dx, dy, edges, b.canny, b.sobel_rows);
-      if (skin) SkinMask(window, options_, window_skin);
-      for (const EdgeLine& l : CannyLines(edges, dx, roi.tl(), lo, jo, geometry, options_.max_slope_deg))
-        if (l.y1 - l.y0 >= lo.min_rows) own_lines.push_back(l), own_angles.push_back(l.AngleDeg());
-      lines = &own_lines;
-      angles = &own_angles;
+    if (noisy[i]) {
+      size_t k = 0;
+      while (k + 1 < noisy_groups.size() && (noisy_groups[k] & roi) != roi) ++k;
+      const Smoothed& s = smoothed_group(k);
+      dx = b.smooth_dx(roi), dy = b.smooth_dy(roi), edges = b.smooth_edges(roi), window = b.smooth_bgr(roi);
+      window_skin = skin ? b.smooth_skin(roi) : cv::Mat();
+      lines = &s.lines;
+      angles = &s.angles;
     }
     // Refine each of the finger's two edges with the best matching
     // full-resolution line in the window (near it at its end, same direction).
@@ -1350,7 +1396,9 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     // The tip: the lowest point of the finger's own area (FillFinger), if
     // that area ends in a rounded end and is not the scene behind.
     std::optional<Fill> fill = FillFinger(window, edges, dy, roi, left, right, y_end, width_px, options_.fill_step_grey,
-                                          window_skin, options_.merge_chroma, &st.roi_outcome.back(), options_.end_chroma);
+                                          window_skin, options_.merge_chroma, &st.roi_outcome.back(), options_.end_chroma,
+                                          cv::Mat(roi.size(), CV_8U, b.areas.data() + area_offset));
+    area_offset += static_cast<size_t>(roi.area());
     WindowOutcome& outcome = st.roi_outcome.back();
     if (!fill) continue;
     st.roi_fill.back() = fill->mask;

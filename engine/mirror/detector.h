@@ -116,7 +116,7 @@ struct DetectorStages {
   std::vector<LowResFinger> low_fingers;
   std::vector<cv::Rect> rois;            // full-resolution windows, one per low-resolution finger
   std::vector<cv::Mat> roi_canny;        // CV_8U per window (a view of the detector's buffer: valid until its next Process or Rerun)
-  std::vector<cv::Mat> roi_fill;         // CV_8U per window: the finger's own area (empty: none grown)
+  std::vector<cv::Mat> roi_fill;         // CV_8U per window: the finger's own area (empty: none grown; a view of the detector's buffer, as roi_canny)
   std::vector<WindowOutcome> roi_outcome;  // per window
   std::vector<cv::Point2d> roi_bottom;   // per window: the area's lowest point (-1, -1: none)
   std::vector<EdgeLine> high_lines;      // full-resolution coordinates
@@ -171,10 +171,13 @@ struct Fill {
   cv::Mat mask;               // CV_8U, window size, 255 inside
 };
 // why (optional): set to kNoSeed, kSmallArea or kNoEnd when it returns nullopt.
+// mask_out (optional, CV_8U of the window's size, e.g. a view of the caller's
+// buffer): the area is written there and Fill::mask is that view, not a new
+// image.
 std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, const cv::Mat& dy, const cv::Rect& roi,
                                const EdgeLine& left, const EdgeLine& right, double y_end, double width_px, double step,
                                const cv::Mat& skin = cv::Mat(), double merge_chroma = 0, WindowOutcome* why = nullptr,
-                               double end_chroma = 0);
+                               double end_chroma = 0, const cv::Mat& mask_out = cv::Mat());
 
 // Whether the Canny curves of a window (`edges`) end in a rounded end within
 // 3 px of `bottom` (window pixels) as tight as a finger's of width
@@ -266,6 +269,9 @@ class CameraDetector {
   // Canny itself (detector_bench).
   struct Buffers {
     cv::Mat grey, box_dx, box_dy, box_edges, box_skin;  // grey: the whole frame's; box_*: written in each window group's box
+    // ... and the same of the image smoothed for noise, in the boxes of the groups that hold a noisy window
+    cv::Mat smooth_bgr, smooth_grey, smooth_dx, smooth_dy, smooth_edges, smooth_skin;
+    std::vector<uint8_t> areas;                           // every window's area (DetectorStages::roi_fill: views of it)
     cv::Mat low_dx, low_dy;                               // the low-resolution image's gradients (its Canny curves)
     CannyScratch canny;
     std::vector<int16_t> sobel_rows;                      // Sobel3x3's scratch

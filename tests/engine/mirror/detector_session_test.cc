@@ -120,3 +120,32 @@ TEST(CameraDetector, AFingerWiderThanItsCorridorStillEndsRound) {
 
 }  // namespace
 }  // namespace mt::mirror
+
+namespace mt::mirror {
+namespace {
+
+// A noisier sensor (sigma 5 grey levels, the default is 2): a window whose
+// gradients say so is looked at through a 3x3 median (max_noise_grey), its
+// smoothed image made once per group of windows. Without the smoothing the
+// noise breaks the fingers' areas and Canny curves apart: on the default
+// scene's first 45 frames measured recall 0.000 without it, 0.930 with it,
+// precision 0.820, median 1.03 px (round 23).
+TEST(CameraDetector, ANoisySensorsWindowsAreSmoothedFirst) {
+  const std::string session = (testing::TempDir() / "noisy").string();
+  sim::MirrorSessionOptions so;
+  so.frames = 45;
+  so.render.noise_sigma_dn = 5;
+  sim::WriteMirrorSession(session, so);
+  DetectorOptions never;
+  never.max_noise_grey = 30;  // the top of its range: no window is that noisy
+  const DetectionScore smoothed = RunSession(session, false), raw = RunSession(session, false, never);
+  std::printf("recall %.3f -> %.3f, precision %.3f -> %.3f, median %.2f px\n", raw.Recall(), smoothed.Recall(),
+              raw.Precision(), smoothed.Precision(), smoothed.MedianErrorPx());
+  EXPECT_LE(raw.Recall(), 0.5);
+  EXPECT_GE(smoothed.Recall(), 0.90);
+  EXPECT_GE(smoothed.Precision(), 0.78);
+  EXPECT_LE(smoothed.MedianErrorPx(), 1.3);
+}
+
+}  // namespace
+}  // namespace mt::mirror

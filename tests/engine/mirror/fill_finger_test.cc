@@ -59,6 +59,22 @@ TEST(FillFinger, CrossesTheBandItHidesAndEndsAtTheRoundedEnd) {
   EXPECT_GT(fill->cap_fraction, DetectorOptions{}.min_cap_fraction);  // ... but not a point
 }
 
+TEST(FillFinger, WritesTheAreaIntoTheCallersBufferWhenGivenOne) {
+  Window w = FingerOverBand();
+  const cv::Rect roi(0, 0, 100, 120);
+  std::vector<uint8_t> buffer(static_cast<size_t>(roi.area()) + 7, 9);
+  const cv::Mat out(roi.size(), CV_8U, buffer.data() + 7);  // a view, not aligned
+  auto own = FillCorridor(w);
+  auto into = FillFinger(w.image, w.edges, w.dy, roi, Vertical(37.5, 0, 60), Vertical(62.5, 0, 60), 60, 25, 6, cv::Mat(), 0,
+                         nullptr, 0, out);
+  ASSERT_TRUE(own && into);
+  EXPECT_EQ(into->mask.data, out.data);  // the caller's buffer, no new image
+  EXPECT_EQ(cv::countNonZero(own->mask != into->mask), 0);
+  EXPECT_GT(cv::countNonZero(into->mask), 500);
+  EXPECT_EQ(cv::countNonZero(into->mask == 255), cv::countNonZero(into->mask));  // 0 or 255
+  EXPECT_EQ(buffer[0], 9);  // nothing written before the view
+}
+
 TEST(FillFinger, AFlatEndedBandIsNotARoundedEnd) {
   // A corridor over a band whose lower border is straight: the area ends flat.
   Window w;
