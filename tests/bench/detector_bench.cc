@@ -3,6 +3,7 @@
 //   Multires  - the published design (low resolution 1/4 of each side, then
 //               Canny only inside the windows around reflection pairs)
 //   Fullres   - the same pipeline with the low-resolution stages at full size
+//   MultiresNoise5 - Multires on the same scene from a noisier sensor (sigma 5)
 //   OpenCvCannyHough - plain full-frame Canny + HoughLinesP
 //   AreaDownscale4 / CvResizeArea, Canny16 / CvCanny - the detector's own
 //               kernels beside the OpenCV calls they replace
@@ -23,19 +24,29 @@ struct Frames {
   mt::sim::Rig rig;
 };
 
+Frames Render(double noise_sigma_dn) {
+  mt::sim::SimSourceOptions o;
+  o.render.noise_sigma_dn = noise_sigma_dn;
+  mt::sim::SimSource src(o);
+  Frames out;
+  out.rig = src.rig();
+  for (int i = 0; i < 120; ++i) out.images.push_back(src.Render(i).frames[0].image);
+  return out;
+}
+
 const Frames& Preloaded() {
-  static const Frames f = [] {
-    mt::sim::SimSource src(mt::sim::SimSourceOptions{});
-    Frames out;
-    out.rig = src.rig();
-    for (int i = 0; i < 120; ++i) out.images.push_back(src.Render(i).frames[0].image);
-    return out;
-  }();
+  static const Frames f = Render(mt::sim::RenderOptions{}.noise_sigma_dn);
   return f;
 }
 
-void RunDetector(benchmark::State& state, int factor) {
-  const Frames& f = Preloaded();
+// The same scene from a noisier sensor (sigma 5 grey levels, the default 2):
+// every window is then smoothed before Canny.
+const Frames& PreloadedNoisy() {
+  static const Frames f = Render(5);
+  return f;
+}
+
+void RunDetector(benchmark::State& state, int factor, const Frames& f = Preloaded()) {
   mt::mirror::CameraDetector det(mt::mirror::DetectorOptions{},
                                  mt::mirror::MirrorGeometry(f.rig.cameras[0], f.rig.display), factor);
   det.Process(f.images[0]);  // the first frame has no background yet: all of it is of interest
@@ -57,6 +68,7 @@ void RunDetector(benchmark::State& state, int factor) {
 
 void BM_Multires(benchmark::State& state) { RunDetector(state, 4); }
 void BM_Fullres(benchmark::State& state) { RunDetector(state, 1); }
+void BM_MultiresNoise5(benchmark::State& state) { RunDetector(state, 4, PreloadedNoisy()); }
 
 void BM_OpenCvCannyHough(benchmark::State& state) {
   const Frames& f = Preloaded();
@@ -166,6 +178,7 @@ BENCHMARK(BM_Multires)->Unit(benchmark::kMillisecond)->ComputeStatistics("median
   return s[s.size() / 2];
 });
 BENCHMARK(BM_Fullres)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MultiresNoise5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvCannyHough)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AreaDownscale4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CvResizeArea)->Unit(benchmark::kMicrosecond);
