@@ -551,12 +551,8 @@ std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, cons
   const int col = std::clamp(cvRound(sum_x / n), 0, roi.width - 1);
   const double y_step = waist ? bottom_row + 0.5 : dy.empty() ? bottom_row + 1.0 : StepBelow(dy, bottom_row, col);
   fill.bottom = cv::Point2d(sum_x / n + roi.x, y_step + roi.y);
-  fill.mask = mask_out.empty() ? cv::Mat(window.size(), CV_8U) : mask_out;
-  for (int y = 0; y < roi.height; ++y) {
-    const uint8_t* m = mask.ptr<uint8_t>(y + 1) + 1;
-    uint8_t* o = fill.mask.ptr<uint8_t>(y);
-    for (int x = 0; x < roi.width; ++x) o[x] = m[x] == 255 ? 255 : 0;
-  }
+  fill.mask = mask_out;  // into the caller's buffer, if given (compare writes in place an image of its size and type)
+  cv::compare(mask(Inner(roi)), 255, fill.mask, cv::CMP_EQ);
   return fill;
 }
 
