@@ -20,6 +20,8 @@ const TrackerOptionInfo kTable[] = {
     {"coast_min_hits", "frames", "... and only once it has been seen this many frames (a ghost of two detections that met by chance flashes for two or three)", &O::coast_min_hits, 0, 300},
     {"confirm_frames", "frames", "A new track is reported once seen this many frames in a row", &O::confirm_frames, 1, 30},
     {"confirm_views", "cameras", "... or at once when this many cameras agree on it (false tips are two-view ones; 0: off)", &O::confirm_views, 0, 16},
+    {"confirm_cost", "cost", "... or at once when its correspondence cost is below this: no camera silent about it, its views a close fit (a new two-view tip costs 0.5 and more; 0: off)", &O::confirm_cost, 0, 5},
+    {"confirm_clear_mm", "mm", "... and no other track is this near it (a second tip near a tracked one is more often a ghost of it)", &O::confirm_clear_mm, 0, 500},
     {"smoothing", "0..1", "Weight of each measurement in a track's position, velocity and angles (1: no smoothing)", &O::smoothing, 0.01, 1},
     {"direction_outlier_deg", "deg", "A measured 3D direction further than this from a track's (a view's wrong image direction, more often than the finger turning) ...", &O::direction_outlier_deg, 0, 180},
     {"direction_outlier_weight", "0..1", "... moves the track's yaw and pitch by only this fraction of smoothing (1: as any other)", &O::direction_outlier_weight, 0, 1},
@@ -330,8 +332,10 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
   // start new ones. An ended finger's id may come back (Revive).
   for (size_t i = 0; i < tracks_.size(); ++i) {
     const Track& t = tracks_[i];
+    // (A track reported in its first frame gives its id back however few its
+    // hits: the id is out, and a finger that comes back should keep it.)
     if (!merged[i] && t.tip.missed_frames > options_.max_missed_frames && t.announced &&
-        t.hits + t.id_hits >= options_.revive_min_hits)
+        (t.hits + t.id_hits >= options_.revive_min_hits || t.at_once))
       lost_.push_back({t.tip.id, t.hits + t.id_hits, t.seen_at, t.seen_time_s});
   }
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
@@ -353,6 +357,14 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     t.hits = 1;
     t.streak = 1;
     t.confirmed = Confirms(t.streak, meas[m].views);
+    // A clean two-view tip (no camera silent about it) far from every track
+    // is a finger coming into view more often than a ghost: reported at once.
+    if (!t.confirmed && meas[m].cost < options_.confirm_cost) {
+      bool clear = true;
+      for (size_t k = 0; k < tracks_.size() && clear; ++k)
+        clear = cv::norm(meas[m].point_in_display - tracks_[k].tip.position) > options_.confirm_clear_mm;
+      t.confirmed = t.at_once = clear;
+    }
     tracks_.push_back(t);
   }
   Revive(time_s);

@@ -35,6 +35,8 @@ struct TrackerOptions {
   double coast_min_hits = 4;      // ... and only once it was seen this many frames
   double confirm_frames = 2;      // a new track is reported after this many frames in a row
   double confirm_views = 3;       // ... or at once when this many cameras see it
+  double confirm_cost = 0.8;      // ... or when its correspondence cost is below this (no silent camera, a close fit; 0: off)
+  double confirm_clear_mm = 80;   // ... and no other track is this near
   double smoothing = 0.6;         // weight of the measurement in each update (0..1]
   double direction_outlier_deg = 15;     // a measured direction further than this from the track's ...
   double direction_outlier_weight = 0.1; // ... moves it by this fraction of smoothing only (1: as any other)
@@ -109,6 +111,7 @@ class FingertipTracker {
     cv::Vec3d velocity_3d_mm_s{0, 0, 0};  // its velocity when last measured in 3D ...
     double time_3d_s = 0;                 // ... and when that was
     bool announced = false;      // reported once (its id settled)
+    bool at_once = false;        // confirmed in its first frame by its cost (confirm_cost): its id may come back however few its hits
     int id_hits = 0;             // hits of the tracks its id was revived from (see revive_min_hits)
     cv::Point3d seen_at;         // where it was last measured (3D or along a sight line)
     double seen_time_s = 0;

@@ -13,6 +13,7 @@ stereo::Fingertip3d Tip(double x, double y, double z, std::optional<double> yaw_
   stereo::Fingertip3d t;
   t.point_in_display = {x, y, z};
   t.views = 2;
+  t.cost = 1.4;  // a two-view tip that a third camera is silent about (correspondence's cost), as ghosts are
   if (yaw_deg) t.direction = DirectionFromAngles(*yaw_deg, 45);
   return t;
 }
@@ -493,6 +494,37 @@ TEST(FingertipTracker, ATipThreeCamerasSeeIsReportedAtOnce) {
   stereo::Fingertip3d m = Tip(200, 80, 5, 90);
   m.views = 3;
   EXPECT_TRUE(tracker.Update(0, {m}).empty());
+}
+
+// A clean two-view tip (a low correspondence cost: no camera silent about
+// it) is reported in its first frame, unless another track is near it.
+TEST(FingertipTracker, ACleanTwoViewTipFarFromEveryTrackIsReportedAtOnce) {
+  stereo::Fingertip3d clean = Tip(200, 80, 5, 90);
+  clean.cost = 0.6;
+  {
+    FingertipTracker tracker;
+    EXPECT_EQ(tracker.Update(0, {clean}).size(), 1u);
+  }
+  {
+    FingertipTracker tracker;  // the same with a silent camera (Tip's cost): waits a frame
+    EXPECT_TRUE(tracker.Update(0, {Tip(200, 80, 5, 90)}).empty());
+  }
+  {
+    TrackerOptions off;
+    off.confirm_cost = 0;
+    FingertipTracker tracker(off);
+    EXPECT_TRUE(tracker.Update(0, {clean}).empty());
+  }
+  {
+    // Near a tracked finger (60 mm off, within confirm_clear_mm): waits.
+    FingertipTracker tracker;
+    stereo::Fingertip3d other = Tip(260, 80, 5, 90);
+    other.views = 3;
+    ASSERT_EQ(tracker.Update(0, {other}).size(), 1u);
+    stereo::Fingertip3d moved = other;
+    EXPECT_EQ(tracker.Update(1 / 30.0, {moved, clean}).size(), 1u);
+    EXPECT_EQ(tracker.Update(2 / 30.0, {moved, clean}).size(), 2u);
+  }
 }
 
 // "Seen this many frames in a row": a two-view ghost that flashes in frames
