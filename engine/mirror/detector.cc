@@ -1274,12 +1274,18 @@ void CameraDetector::HighRes(const cv::Mat& image) {
   for (cv::Mat* m : {&b.box_dx, &b.box_dy}) m->create(image.size(), CV_16S);
   // ... and the lines once per group: each window takes those it holds.
   std::vector<EdgeLine> all_lines;
+  // One group's gradients, Canny and skin into views of the buffers (of the
+  // frame, or of it smoothed for noise), and its lines.
+  auto group_edges = [&](const cv::Rect& g, const cv::Mat& grey, const cv::Mat& bgr, cv::Mat& dx, cv::Mat& dy,
+                         cv::Mat& edges, cv::Mat& skin_mask) {
+    GradientsAndCanny(grey(g), canny_low, canny_high, dx, dy, edges, b.canny, b.sobel_rows);
+    if (skin) SkinMask(bgr(g), options_, skin_mask);
+    return CannyLines(edges, dx, g.tl(), lo, jo, geometry, options_.max_slope_deg);
+  };
   for (const cv::Rect& g : groups) {
     cv::Mat g_dx = b.box_dx(g), g_dy = b.box_dy(g), g_edges = b.box_edges(g), g_skin = b.box_skin(g);
     // The frame's grey is already in b.grey (the downscale made it).
-    GradientsAndCanny(b.grey(g), canny_low, canny_high, g_dx, g_dy, g_edges, b.canny, b.sobel_rows);
-    if (skin) SkinMask(image(g), options_, g_skin);
-    for (const EdgeLine& l : CannyLines(g_edges, g_dx, g.tl(), lo, jo, geometry, options_.max_slope_deg)) {
+    for (const EdgeLine& l : group_edges(g, b.grey, image, g_dx, g_dy, g_edges, g_skin)) {
       st.high_lines.push_back(l);
       if (l.y1 - l.y0 >= lo.min_rows) all_lines.push_back(l);
     }
@@ -1316,7 +1322,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     if (s.made) return s;
     s.made = true;
     const cv::Rect& g = noisy_groups[k];
-    if (b.smooth_bgr.size() != image.size() || b.smooth_bgr.type() != image.type()) b.smooth_bgr.create(image.size(), image.type());
+    b.smooth_bgr.create(image.size(), image.type());
     for (cv::Mat* m : {&b.smooth_grey, &b.smooth_edges, &b.smooth_skin}) m->create(image.size(), CV_8U);
     for (cv::Mat* m : {&b.smooth_dx, &b.smooth_dy}) m->create(image.size(), CV_16S);
     cv::Mat bgr = b.smooth_bgr(g), grey = b.smooth_grey(g), dx = b.smooth_dx(g), dy = b.smooth_dy(g),
@@ -1326,9 +1332,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
       cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
     else
       bgr.copyTo(grey);
-    GradientsAndCanny(grey, canny_low, canny_high, dx, dy, edges, b.canny, b.sobel_rows);
-    if (skin) SkinMask(bgr, options_, skin_view);
-    for (const EdgeLine& l : CannyLines(edges, dx, g.tl(), lo, jo, geometry, options_.max_slope_deg))
+    for (const EdgeLine& l : group_edges(g, b.smooth_grey, b.smooth_bgr, dx, dy, edges, skin_view))
       if (l.y1 - l.y0 >= lo.min_rows) s.lines.push_back(l), s.angles.push_back(l.AngleDeg());
     return s;
   };
