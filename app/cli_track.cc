@@ -174,6 +174,16 @@ int RunEval(const TrackArgs& a) {
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : s.switches) events.push_back({{"frame", e.frame}, {"truth_id", e.truth_id}, {"from", e.from}, {"to", e.to}});
   j["id_switch_events"] = events;
+  // Recall and RMS by the truth's height above the glass.
+  nlohmann::json bands = nlohmann::json::array();
+  for (int k = 0; k < track::TrackScore::kHeightBands; ++k) {
+    const track::HeightBand& b = s.by_height[static_cast<size_t>(k)];
+    const double from = k == 0 ? 0 : track::TrackScore::kHeightBandTopMm[k - 1];
+    nlohmann::json band = {{"above_mm", from}, {"tips", b.truths}, {"recall", b.Recall()}, {"rms_3d_mm", b.RmsMm()}};
+    if (k + 1 < track::TrackScore::kHeightBands) band["up_to_mm"] = track::TrackScore::kHeightBandTopMm[k];
+    bands.push_back(band);
+  }
+  j["by_height"] = bands;
   if (a.oracle_noise_px >= 0) j["oracle_views_noise_px"] = a.oracle_noise_px;
   PrintSummary(j);
   return 0;

@@ -12,6 +12,12 @@ double TrackScore::Quantile(std::vector<double> v, double q) {
   return v[k];
 }
 
+int TrackScore::HeightBandOf(double z_mm) {
+  int k = 0;
+  while (k < kHeightBands - 1 && z_mm > kHeightBandTopMm[k]) ++k;
+  return k;
+}
+
 TrackScorer::TrackScorer(std::vector<GroundTruthTipRow> truth, std::vector<GroundTruthViewRow> views, int cameras_needed,
                          double match_mm, double touch_mm, double margin_mm)
     : cameras_needed_(cameras_needed), match_mm_(match_mm), touch_mm_(touch_mm), margin_mm_(margin_mm) {
@@ -27,6 +33,8 @@ void TrackScorer::Add(int frame, double frame_seconds, const std::vector<Tracked
   for (const auto& g : truth_[frame]) {
     if (views_[frame][g.id] < cameras_needed_) continue;
     ++score_.truths;
+    HeightBand& band = score_.by_height[static_cast<size_t>(TrackScore::HeightBandOf(g.z_mm))];
+    ++band.truths;
     int best = -1;
     double bd = match_mm_;
     for (size_t k = 0; k < tracks.size(); ++k) {
@@ -37,6 +45,8 @@ void TrackScorer::Add(int frame, double frame_seconds, const std::vector<Tracked
     used[best] = 1;
     ++score_.matched;
     score_.sum_sq_mm += bd * bd;
+    ++band.matched;
+    band.sum_sq_mm += bd * bd;
     if (tracks[best].has_direction) {
       score_.yaw_errors_deg.push_back(std::abs(std::remainder(tracks[best].yaw_deg - g.yaw_deg, 360.0)));
       score_.pitch_errors_deg.push_back(std::abs(tracks[best].pitch_deg - g.pitch_deg));

@@ -4,6 +4,7 @@
 // match_mm; recall, precision, 3D RMS of the matches, touch/hover right away
 // from the threshold (|z - touch| > margin), id switches.
 
+#include <array>
 #include <cmath>
 #include <map>
 #include <vector>
@@ -19,8 +20,22 @@ struct IdSwitch {
   int frame = 0, truth_id = 0, from = 0, to = 0;
 };
 
+// The tips scored within one band of height above the glass.
+struct HeightBand {
+  int truths = 0, matched = 0;
+  double sum_sq_mm = 0;
+  double Recall() const { return truths ? double(matched) / truths : 1.0; }
+  double RmsMm() const { return matched ? std::sqrt(sum_sq_mm / matched) : 0.0; }
+};
+
 struct TrackScore {
+  // Bands of the truth's height: [0, 3], (3, 10], (10, 20] and above 20 mm
+  // (a high hover's reflection lies far from it and is often out of view).
+  static constexpr int kHeightBands = 4;
+  static constexpr double kHeightBandTopMm[kHeightBands - 1] = {3, 10, 20};
+  static int HeightBandOf(double z_mm);
   int truths = 0, matched = 0, reported = 0;
+  std::array<HeightBand, kHeightBands> by_height{};
   double sum_sq_mm = 0;
   int touch_scored = 0, touch_right = 0;
   int id_switches = 0;

@@ -326,6 +326,39 @@ TEST(TrackScorer, ScoresTheTracksDirection) {
   EXPECT_NEAR(s.YawErrorDeg(1), 20, 1e-9);
 }
 
+// eval breaks recall and RMS down by the truth's height: [0, 3], (3, 10],
+// (10, 20] and above 20 mm.
+TEST(TrackScorer, ScoresEachHeightBand) {
+  std::vector<GroundTruthTipRow> truth;
+  std::vector<GroundTruthViewRow> views;
+  const double heights[] = {0, 3, 3.5, 30};  // ids 0..3
+  for (int id = 0; id < 4; ++id) {
+    truth.push_back({0, id, 100.0 + 100 * id, 50, heights[id], 90, 45, heights[id] <= 3});
+    for (const char* c : {"cam0", "cam1"}) views.push_back({0, c, id, 10, 10, false});
+  }
+  TrackScorer scorer(truth, views);
+  auto at = [](double x, double z) {
+    TrackedTip t;
+    t.position = {x, 50, z};
+    return t;
+  };
+  // The two lowest found (2 mm and 0 off), the one just above 3 mm 4 mm off,
+  // the high one missed.
+  scorer.Add(0, 1 / 30.0, {at(102, 0), at(200, 3), at(300, 7.5)});
+  const TrackScore& s = scorer.score();
+  EXPECT_EQ(TrackScore::HeightBandOf(3), 0);
+  EXPECT_EQ(TrackScore::HeightBandOf(20.5), 3);
+  EXPECT_EQ(s.by_height[0].truths, 2);
+  EXPECT_EQ(s.by_height[0].matched, 2);
+  EXPECT_NEAR(s.by_height[0].RmsMm(), std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(s.by_height[1].truths, 1);
+  EXPECT_NEAR(s.by_height[1].RmsMm(), 4, 1e-9);
+  EXPECT_EQ(s.by_height[2].truths, 0);
+  EXPECT_EQ(s.by_height[3].truths, 1);
+  EXPECT_EQ(s.by_height[3].Recall(), 0);
+  EXPECT_NEAR(s.Recall(), 0.75, 1e-9);
+}
+
 // The direction the cameras read can flip (a finger seen end on): it ranks
 // candidates but does not veto the only one.
 TEST(FingertipTracker, AFlippedDirectionDoesNotBreakTheTrack) {
