@@ -866,7 +866,7 @@ const DetectorStages& CameraDetector::Run(const cv::Mat& image, State& state) {
   st.low_grey = DownscaleGreyInto(image, factor_, buffers_.grey);
   st.stage_ms[static_cast<int>(Stage::kLowRes)] = MsSince(t);
   t = Clock::now();
-  Interest(state);
+  Interest(state, image);
   st.stage_ms[static_cast<int>(Stage::kInterest)] = MsSince(t);
   LowResLines();
   // Last frame's fingers are looked at again where they were: a tip the
@@ -891,7 +891,7 @@ const DetectorStages& CameraDetector::Run(const cv::Mat& image, State& state) {
   return st;
 }
 
-void CameraDetector::Interest(State& state) {
+void CameraDetector::Interest(State& state, const cv::Mat& image) {
   DetectorStages& st = stages_;
   const cv::Mat& grey = st.low_grey;
   if (state.background.empty() || state.background.size() != grey.size()) {
@@ -944,13 +944,24 @@ void CameraDetector::Interest(State& state) {
   // staying is not absorbed at once). bg += (grey - bg) * rate, in float.
   const float rate = static_cast<float>(options_.background_rate);
   const float rate_interest = static_cast<float>(options_.background_rate * 0.1);
+  // A finger the detector misses for a while would be learned into the
+  // background where nothing moves, and then never differ from it again:
+  // where the pixel is of a finger's colour, the background learns as slowly
+  // as where something is of interest.
+  // (The colour: one pixel of each block, nearest-neighbour.)
+  const bool slow_skin = options_.skin_background_slow > 0.5 && image.type() == CV_8UC3;
+  if (slow_skin) {
+    cv::resize(image, buffers_.low_bgr, grey.size(), 0, 0, cv::INTER_NEAREST);
+    SkinMask(buffers_.low_bgr, options_, buffers_.low_skin);
+  }
   for (int y = 0; y < grey.rows; ++y) {
     const uint8_t* g = grey.ptr<uint8_t>(y);
     const uint8_t* in = st.interest.ptr<uint8_t>(y);
+    const uint8_t* skin = slow_skin ? buffers_.low_skin.ptr<uint8_t>(y) : in;
     float* bg = state.background.ptr<float>(y);
     for (int x = 0; x < grey.cols; ++x) {
       const float delta = static_cast<float>(g[x]) - bg[x];
-      bg[x] = bg[x] + delta * (in[x] ? rate_interest : rate);
+      bg[x] = bg[x] + delta * ((in[x] | skin[x]) ? rate_interest : rate);
     }
   }
   grey.copyTo(state.previous);

@@ -255,7 +255,7 @@ class CameraDetector {
   };
   static void CopyState(const State& from, State& to);
   const DetectorStages& Run(const cv::Mat& image, State& state);
-  void Interest(State& state);
+  void Interest(State& state, const cv::Mat& image);
   void LowResLines();
   void HighRes(const cv::Mat& image);
 
@@ -273,6 +273,7 @@ class CameraDetector {
     cv::Mat smooth_bgr, smooth_grey, smooth_dx, smooth_dy, smooth_edges, smooth_skin;
     std::vector<uint8_t> areas;                           // every window's area (DetectorStages::roi_fill: views of it)
     cv::Mat low_dx, low_dy;                               // the low-resolution image's gradients (its Canny curves)
+    cv::Mat low_bgr, low_skin;                            // the frame sampled at low resolution, and its skin mask
     CannyScratch canny;
     std::vector<int16_t> sobel_rows;                      // Sobel3x3's scratch
   } buffers_;

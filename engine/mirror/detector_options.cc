@@ -10,6 +10,7 @@ const DetectorOptionInfo kTable[] = {
     {"background_rate", "1/frame", "How fast the background adapts where nothing moves", &O::background_rate, 0.0, 0.5},
     {"background_diff_grey", "grey", "A pixel this far from the background is of interest", &O::background_diff_grey, 1, 128},
     {"frame_diff_grey", "grey", "Frame-to-frame change that marks motion", &O::frame_diff_grey, 1, 128},
+    {"skin_background_slow", "0/1", "1: where a pixel is of a finger's colour the background learns as slowly as where something is of interest, so a finger missed for a while is not learned into it", &O::skin_background_slow, 0, 1},
     {"keep_radius_px", "px", "Around last frame's tips the area stays of interest, so a still finger is not lost", &O::keep_radius_px, 0, 200},
     {"edge_min_grey_per_px", "grey/px", "Weakest horizontal gradient that makes a vertical edge", &O::edge_min_grey_per_px, 1, 255},
     {"min_edge_length_px", "px", "Shortest vertical edge kept", &O::min_edge_length_px, 4, 200},

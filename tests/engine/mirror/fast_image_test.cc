@@ -198,7 +198,8 @@ TEST(CameraDetector, InterestIsTheOpenCvBackgroundModelBitForBit) {
   std::vector<cv::Point2d> last_tips;
   int compared = 0;
   for (int f = 0; f < 40; ++f) {
-    const DetectorStages& st = det.Process(src.Render(f).frames[cam].image);
+    const cv::Mat image = src.Render(f).frames[cam].image;
+    const DetectorStages& st = det.Process(image);
     const cv::Mat& grey = st.low_grey;
     if (f == 0) {
       grey.convertTo(background, CV_32F);
@@ -222,6 +223,12 @@ TEST(CameraDetector, InterestIsTheOpenCvBackgroundModelBitForBit) {
       ASSERT_EQ(Differing(st.interest, dilated), 0) << "frame " << f;
       cv::Mat rate(grey.size(), CV_32F, cv::Scalar(o.background_rate));
       rate.setTo(o.background_rate * 0.1, dilated);
+      if (o.skin_background_slow > 0.5) {  // where the frame, one pixel a block, is of a finger's colour
+        cv::Mat small, skin;
+        cv::resize(image, small, grey.size(), 0, 0, cv::INTER_NEAREST);
+        SkinMask(small, o, skin);
+        rate.setTo(o.background_rate * 0.1, skin);
+      }
       cv::Mat delta = grey_f - background;
       background += delta.mul(rate);
       previous = grey.clone();
@@ -231,6 +238,27 @@ TEST(CameraDetector, InterestIsTheOpenCvBackgroundModelBitForBit) {
     for (const Detection& d : st.detections) last_tips.push_back(d.tip_px);
   }
   EXPECT_EQ(compared, 39);
+  EXPECT_GT(o.skin_background_slow, 0.5);  // the default: the reference above has it
+}
+
+// A finger the detector misses for a while must not be learned into the
+// background: a still patch of a finger's colour, too faint against the
+// background to be of interest (10.9 grey levels), still differs from it by
+// most of that after two seconds; without skin_background_slow it is gone.
+TEST(CameraDetector, AStillFingerColouredPatchIsLearnedIntoTheBackgroundSlowly) {
+  auto change_after = [](double slow) {
+    DetectorOptions o;
+    o.skin_background_slow = slow;
+    CameraDetector det(o, std::nullopt, 4);
+    cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(120, 120, 120));
+    det.Process(frame);
+    frame(cv::Rect(300, 200, 40, 40)).setTo(cv::Scalar(95, 118, 170));  // r 0.44, g 0.31: skin
+    float change = 0;
+    for (int f = 1; f <= 60; ++f) change = det.Process(frame).change.at<float>(55, 80);
+    return change;
+  };
+  EXPECT_GT(change_after(1), 8.5);
+  EXPECT_LT(change_after(0), 2.5);
 }
 
 }  // namespace
