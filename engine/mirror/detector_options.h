@@ -18,7 +18,7 @@ struct DetectorOptions {
   double background_rate = 0.03;       // per frame: how fast the background adapts where nothing moves
   double background_diff_grey = 18;    // grey levels a pixel must differ from the background
   double frame_diff_grey = 10;         // grey levels of frame-to-frame change that mark motion
-  double skin_background_slow = 1;    // 1: where a pixel is of a finger's colour the background learns as slowly as where something is of interest
+  double skin_background_slow = 1;     // 1: where a pixel is of a finger's colour the background learns as slowly as where something is of interest
   double keep_radius_px = 48;          // around last frame's tips the area stays of interest (still fingers)
   // --- low resolution: vertical edges, regions, lines ---
   double edge_min_grey_per_px = 4;     // minimum horizontal gradient |dI/dx| of a vertical edge
