@@ -1,6 +1,7 @@
 #include "engine/mirror/detector.h"
 
 #include <algorithm>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -889,6 +890,18 @@ const DetectorStages& CameraDetector::Run(const cv::Mat& image, State& state) {
   }
   st.total_ms = MsSince(t_start);
   return st;
+}
+
+double CameraDetector::ChangeNear(const cv::Point2d& px) const {
+  const cv::Mat& change = stages_.change;
+  constexpr double kUnknown = std::numeric_limits<double>::infinity();
+  if (change.empty() || stages_.background_frames < options_.change_warmup_frames) return kUnknown;
+  const int cx = cvRound((px.x - (factor_ - 1) * 0.5) / factor_), cy = cvRound((px.y - (factor_ - 1) * 0.5) / factor_);
+  if (cx < 0 || cy < 0 || cx >= change.cols || cy >= change.rows) return kUnknown;
+  float most = 0;
+  for (int y = std::max(0, cy - 1); y <= std::min(change.rows - 1, cy + 1); ++y)
+    for (int x = std::max(0, cx - 1); x <= std::min(change.cols - 1, cx + 1); ++x) most = std::max(most, change.at<float>(y, x));
+  return most;
 }
 
 void CameraDetector::Interest(State& state, const cv::Mat& image) {

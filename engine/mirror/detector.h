@@ -244,6 +244,12 @@ class CameraDetector {
   const DetectorOptions& options() const { return options_; }
   const DetectorStages& stages() const { return stages_; }
   const std::optional<MirrorGeometry>& geometry() const { return geometry_; }
+  // How far the last frame differs from the learned background around a
+  // full-resolution pixel: the most over the 3x3 low-resolution pixels about
+  // it (grey levels, exposure matched). Infinity while there is no
+  // background to speak of (the first change_warmup_frames frames, hands
+  // and all), or outside the image.
+  double ChangeNear(const cv::Point2d& px) const;
   void Reset();
 
  private:

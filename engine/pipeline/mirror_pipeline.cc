@@ -80,13 +80,18 @@ void MirrorPipeline::Finish(MirrorFrameResult& r, std::chrono::steady_clock::tim
   }
   // Where a camera's detector found nothing, its pixels still say whether a
   // finger is there: skin (the detector's own test) in the 3x3 around a
-  // point. No colour image: no word (taken as a finger).
+  // point, and (evidence_change_grey) not the scene behind, unchanged from
+  // the camera's background: skin's colour there counts three quarters. No colour
+  // image: no word (taken as a finger).
   stereo::FingerEvidence evidence;
   if (set)
-    evidence = [&](int c, const cv::Point2d& px) {
-      if (c >= static_cast<int>(set->frames.size()) || !set->frames[c].ok()) return true;
+    evidence = [&](int c, const cv::Point2d& px) -> double {
+      if (c >= static_cast<int>(set->frames.size()) || !set->frames[c].ok()) return 1.0;
       const cv::Mat& im = set->frames[c].image;
-      return im.type() != CV_8UC3 || mirror::SkinNear(im, {cvRound(px.x), cvRound(px.y)}, options_.detector);
+      if (im.type() != CV_8UC3) return 1.0;
+      if (!mirror::SkinNear(im, {cvRound(px.x), cvRound(px.y)}, options_.detector)) return 0.0;
+      const double min_change = options_.correspondence.evidence_change_grey;
+      return min_change <= 0 || detectors_[c]->ChangeNear(px) >= min_change ? 1.0 : 0.75;
     };
   r.fingertips =
       stereo::Correspond(cams, views, display_, tracker_.Predict(r.time_s), options_.correspondence, evidence);

@@ -26,6 +26,7 @@ const CorrespondenceOptionInfo kTable[] = {
     {"own_tip_px", "px", "... though a tip this near may be the point's own, seen off: that camera is not silent either way", &O::own_tip_px, 0, 640},
     {"silent_penalty", "cost", "A camera that should see a hypothesis but has no tip near it counts this much against it (a new two-view tip needs a cost under 1.5)", &O::silent_penalty, 0, 5},
     {"no_finger_penalty", "cost", "A camera that should see a hypothesis and shows no finger colour along its last 8 mm counts this much against it (1.5: never taken; 0: off)", &O::no_finger_penalty, 0, 5},
+    {"evidence_change_grey", "grey", "... and a finger's colour there counts fully only where the camera's image differs at least this much from its learned background, else three quarters: the scene behind (a wooden bezel, a post) is often of skin's colour, but it does not move; a finger of the background's brightness does not differ either (0: colour alone)", &O::evidence_change_grey, 0, 128},
 };
 }  // namespace
 
@@ -202,7 +203,8 @@ std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cams,
           // shows no finger colour at all where the finger's last 8 mm would
           // be (up the finger's direction, or straight up without one) sees
           // the scene behind: the point is not a finger.
-          int silent = 0, no_finger = 0;
+          int silent = 0;
+          double no_finger = 0;
           const cv::Vec3d up = h.direction ? -*h.direction : cv::Vec3d(0, 0, 1);
           for (int c = 0; c < nc; ++c) {
             if (idx[c] >= 0 || cams[c]->ToCamera(p)[2] <= 0) continue;
@@ -218,16 +220,17 @@ std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cams,
             }
             if (!near_other) ++silent;
             if (evidence && o.no_finger_penalty > 0) {
-              bool looked = false, finger = false;
+              bool looked = false;
+              double finger = 0;
               for (double mm : {2.0, 5.0, 8.0}) {
                 const cv::Point3d a = p + cv::Point3d(up * mm);
                 if (cams[c]->ToCamera(a)[2] <= 0) continue;
                 const cv::Point2d qa = cams[c]->Project(a);
                 if (!cams[c]->InImage(qa, 2)) continue;
                 looked = true;
-                if ((finger = evidence(c, qa))) break;
+                if ((finger = std::max(finger, std::clamp(evidence(c, qa), 0.0, 1.0))) >= 1) break;
               }
-              if (looked && !finger) ++no_finger;
+              if (looked) no_finger += 1 - finger;
             }
           }
           double history = 1.0;

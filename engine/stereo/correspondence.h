@@ -45,6 +45,7 @@ struct CorrespondenceOptions {
   double own_tip_px = 8;          // ... which does not apply to a tip this near: it may be the point's own, seen off
   double silent_penalty = 0.9;    // cost of a camera that should see the point and has no tip near it
   double no_finger_penalty = 1.5; // cost of a camera that should see the point and shows no finger colour there (0: off)
+  double evidence_change_grey = 6; // ... a finger's colour counts fully only where the image differs this much from that camera's background, else three quarters (0: colour alone)
   // Throws std::invalid_argument naming the first field out of its range.
   void Check() const;
 };
@@ -65,12 +66,13 @@ struct Fingertip3d {
   std::optional<cv::Vec3d> direction;
 };
 
-// The pixels' word where a camera's detector said nothing: whether camera
-// `camera` shows a finger's colour at (around) a pixel. A camera that should
-// see a hypothesis but shows no finger where its last 8 mm would be (no
-// skin at all: background) speaks against it more than one whose detector
-// just missed a finger it does show.
-using FingerEvidence = std::function<bool(int camera, const cv::Point2d& px)>;
+// The pixels' word where a camera's detector said nothing: how surely camera
+// `camera` shows a finger at (around) a pixel, from 0 (no finger's colour:
+// background) to 1 (a finger's colour, and not the scene behind). A camera
+// that should see a hypothesis but shows no finger where its last 8 mm would
+// be speaks against it (no_finger_penalty times 1 - the best of those
+// pixels) more than one whose detector just missed a finger it does show.
+using FingerEvidence = std::function<double(int camera, const cv::Point2d& px)>;
 
 // cameras[c] sees detections[c]. predicted: where current tracks expect a tip.
 // evidence: empty when there are no images (detections from elsewhere).

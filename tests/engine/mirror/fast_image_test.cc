@@ -261,5 +261,31 @@ TEST(CameraDetector, AStillFingerColouredPatchIsLearnedIntoTheBackgroundSlowly) 
   EXPECT_LT(change_after(0), 2.5);
 }
 
+// What correspondence asks a camera whose detector was silent: does the
+// image differ from the background there? Not known until the background
+// has been learned over change_warmup_frames; then a patch that was in the
+// scene all along does not, one that has just appeared does, and only near it.
+TEST(CameraDetector, ChangeNearSaysWhereTheFrameDiffersFromTheLearnedBackground) {
+  DetectorOptions o;
+  o.change_warmup_frames = 10;
+  CameraDetector det(o, std::nullopt, 4);
+  cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(120, 120, 120));
+  frame(cv::Rect(100, 100, 40, 40)).setTo(cv::Scalar(95, 118, 170));  // a skin-coloured post, always there
+  det.Process(frame);
+  EXPECT_TRUE(std::isinf(det.ChangeNear({120, 120}))) << "no background yet";
+  for (int f = 1; f < 10; ++f) det.Process(frame);
+  EXPECT_TRUE(std::isinf(det.ChangeNear({120, 120}))) << "still warming up";
+  det.Process(frame);
+  EXPECT_LT(det.ChangeNear({120, 120}), 1.0);
+  EXPECT_LT(det.ChangeNear({400, 300}), 1.0);
+  cv::Mat with_finger = frame.clone();
+  with_finger(cv::Rect(380, 280, 40, 40)).setTo(cv::Scalar(60, 80, 130));  // a darker skin patch appears
+  det.Process(with_finger);
+  EXPECT_GT(det.ChangeNear({400, 300}), 20.0);  // grey 93 against 120
+  EXPECT_LT(det.ChangeNear({120, 120}), 1.0) << "the post is still the background";
+  EXPECT_LT(det.ChangeNear({200, 300}), 1.0) << "only near the new patch";
+  EXPECT_TRUE(std::isinf(det.ChangeNear({-50, 300}))) << "outside the image";
+}
+
 }  // namespace
 }  // namespace mt::mirror

@@ -79,6 +79,27 @@ TEST(Correspond, AThirdCameraShowingNoFingerWhereTheTipWouldBeRulesItOut) {
   EXPECT_EQ(Correspond(rig.cams, det, rig.display, {}, off, shows(false)).size(), 1u);
 }
 
+// Skin's colour on the scene behind (unchanged from the camera's
+// background: a wooden bezel, a post) is weaker evidence of a finger than on
+// something that moved: with the third camera silent, a new two-view tip
+// there is not started, but a tracked one goes on.
+TEST(Correspond, SkinColourThatIsTheSceneBehindCountsLessThanAFinger) {
+  Rig rig;
+  const cv::Point3d tip(200, 150, 10);
+  const auto det = TwoViews(rig, tip);
+  const CorrespondenceOptions o;  // silent 0.9, no finger 1.5
+  auto shows = [](double finger) { return FingerEvidence([finger](int, const cv::Point2d&) { return finger; }); };
+  // Exact rays, no track: 0.5 + 0.9 silent, under 1.5.
+  EXPECT_EQ(Correspond(rig.cams, det, rig.display, {}, o, shows(1.0)).size(), 1u);
+  // ... and a quarter of the no-finger penalty more: over it.
+  EXPECT_TRUE(Correspond(rig.cams, det, rig.display, {}, o, shows(0.75)).empty());
+  const auto tracked = Correspond(rig.cams, det, rig.display, {tip + cv::Point3d(1, 0, 0)}, o, shows(0.75));
+  ASSERT_EQ(tracked.size(), 1u);
+  EXPECT_LT(cv::norm(tracked[0].point_in_display - tip), 0.01);
+  // No finger's colour at all: not even a tracked one.
+  EXPECT_TRUE(Correspond(rig.cams, det, rig.display, {tip + cv::Point3d(1, 0, 0)}, o, shows(0.0)).empty());
+}
+
 // A silent camera that does show a finger still counts against a two-view
 // tip: a new one (no track near) must triangulate well enough to outweigh
 // it; one where a track expects a tip is taken.
