@@ -59,7 +59,7 @@ struct TrackerOptions {
   double revive_gate_mm = 20;     // ... lost this near its first position, plus
   double revive_speed_mm_s = 100; // ... this much per second it was gone,
   double revive_max_mm = 110;     // ... but never further than this
-  double revive_min_hits = 10;    // ... if the lost one was seen in 3D this many frames
+  double revive_min_hits = 6;     // ... if the lost one was seen in 3D this many frames
   // Throws std::invalid_argument naming the first field out of its range.
   void Check() const;
 };

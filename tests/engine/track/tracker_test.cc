@@ -221,6 +221,11 @@ TEST(FingertipTracker, AFingerFoundAgainNearWhereItWasLostKeepsItsId) {
   auto [b5, a5] = LostAndFound({}, 5, 45, 10);
   ASSERT_EQ(b5.size(), 1u);
   EXPECT_NE(*a5.begin(), *b5.begin()) << "a ghost's id";
+  // A finger tracked only 7 frames before it was lost (found late, at a
+  // high hover) is not a flash: its id is handed on.
+  auto [b7, a7] = LostAndFound({}, 7, 45, 10);
+  ASSERT_EQ(b7.size(), 1u);
+  EXPECT_EQ(a7, b7) << "seen revive_min_hits frames or more";
 }
 
 // A finger at (200, 80, 5) seen from frame `from` for 30 frames, then lost
