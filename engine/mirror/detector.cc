@@ -818,6 +818,7 @@ std::vector<cv::Rect> WindowGroups(const std::vector<cv::Rect>& windows) {
   return boxes;
 }
 
+
 }  // namespace
 
 CameraDetector::CameraDetector(DetectorOptions options, std::optional<MirrorGeometry> geometry, int factor)
@@ -839,6 +840,7 @@ void CameraDetector::Reset() {
 void CameraDetector::CopyState(const State& from, State& to) {
   // copyTo reuses `to`'s buffers: no allocation per frame once sizes settle.
   from.background.copyTo(to.background);
+  from.background_rg.copyTo(to.background_rg);
   from.previous.copyTo(to.previous);
   to.last_fingers = from.last_fingers;
   to.background_frames = from.background_frames;
@@ -904,6 +906,14 @@ double CameraDetector::ChangeNear(const cv::Point2d& px) const {
   return most;
 }
 
+bool CameraDetector::LowRedMinusGreen(const cv::Mat& image) {
+  // a sample of a few pixels a block was too noisy: at sensor noise 5 its
+  // gradients made edges inside every hand
+  if (image.type() != CV_8UC3 || factor_ > 128) return false;
+  BlockMeanRedMinusGreen(image, factor_, buffers_.low_rg, buffers_.rg_row_sums);
+  return true;
+}
+
 void CameraDetector::Interest(State& state, const cv::Mat& image) {
   DetectorStages& st = stages_;
   const cv::Mat& grey = st.low_grey;
@@ -911,6 +921,13 @@ void CameraDetector::Interest(State& state, const cv::Mat& image) {
     // No history yet: everything is of interest once.
     grey.convertTo(state.background, CV_32F);
     state.previous = grey.clone();
+    if (options_.chroma_background > 0.5 && LowRedMinusGreen(image)) {
+      buffers_.low_rg.copyTo(state.background_rg);
+      buffers_.low_rg_change = cv::Mat::zeros(grey.size(), CV_32F);
+    } else {
+      state.background_rg.release();
+      buffers_.low_rg_change.release();
+    }
     st.interest = cv::Mat(grey.size(), CV_8U, cv::Scalar(255));
     st.first_frame = true;
     state.background_frames = 0;
@@ -925,9 +942,28 @@ void CameraDetector::Interest(State& state, const cv::Mat& image) {
   // One pass, in the float arithmetic of the OpenCV expressions it stands
   // for (convertTo scales by a float factor; compare takes a float
   // threshold): change = |grey - gain_bg bg|, moving = |grey - gain_prev
-  // previous| > frame_diff, interest = change > background_diff or moving.
+  // previous| > frame_diff, interest = change > background_diff or moving
+  // (or, with chroma_background, R - G changed by background_diff_chroma).
   const float g_bg = static_cast<float>(gain_bg), g_prev = static_cast<float>(gain_prev);
   const float t_bg = static_cast<float>(options_.background_diff_grey), t_prev = static_cast<float>(options_.frame_diff_grey);
+  // The red-green difference has a background of its own, learned the same
+  // way: a finger as bright as the wall behind it still differs in colour,
+  // and a skin-coloured bezel, which does not change, does not.
+  const bool chroma = options_.chroma_background > 0.5 && LowRedMinusGreen(image) &&
+                      state.background_rg.size() == grey.size();
+  if (chroma) {
+    buffers_.low_rg_change.create(grey.size(), CV_32F);
+    for (int y = 0; y < grey.rows; ++y) {
+      const float* rg = buffers_.low_rg.ptr<float>(y);
+      const float* brg = state.background_rg.ptr<float>(y);
+      float* ch = buffers_.low_rg_change.ptr<float>(y);
+      for (int x = 0; x < grey.cols; ++x) ch[x] = std::abs(rg[x] - brg[x] * g_bg);
+    }
+  } else {
+    state.background_rg.release();
+    buffers_.low_rg_change.release();
+  }
+  const float t_chroma = static_cast<float>(options_.background_diff_chroma);
   st.change.create(grey.size(), CV_32F);
   cv::Mat interest(grey.size(), CV_8U);
   for (int y = 0; y < grey.rows; ++y) {
@@ -941,6 +977,11 @@ void CameraDetector::Interest(State& state, const cv::Mat& image) {
       const float d_bg = std::abs(gf - bg[x] * g_bg), d_prev = std::abs(gf - static_cast<float>(pr[x]) * g_prev);
       ch[x] = d_bg;
       in[x] = (d_bg > t_bg) | (d_prev > t_prev) ? 255 : 0;
+    }
+    if (chroma) {
+      const float* crg = buffers_.low_rg_change.ptr<float>(y);
+      for (int x = 0; x < grey.cols; ++x)
+        if (crg[x] > t_chroma) in[x] = 255;
     }
   }
   // Keep where a finger was found last frame: a finger resting on the glass
@@ -976,6 +1017,10 @@ void CameraDetector::Interest(State& state, const cv::Mat& image) {
       const float delta = static_cast<float>(g[x]) - bg[x];
       bg[x] = bg[x] + delta * ((in[x] | skin[x]) ? rate_interest : rate);
     }
+    if (!chroma) continue;
+    const float* rg = buffers_.low_rg.ptr<float>(y);
+    float* brg = state.background_rg.ptr<float>(y);
+    for (int x = 0; x < grey.cols; ++x) brg[x] = brg[x] + (rg[x] - brg[x]) * ((in[x] | skin[x]) ? rate_interest : rate);
   }
   grey.copyTo(state.previous);
 }
@@ -986,6 +1031,22 @@ void CameraDetector::LowResLines() {
   auto t = Clock::now();
   cv::Mat gx, strength;
   cv::Sobel(st.low_grey, gx, CV_16S, 1, 0, 3);
+  // Where R - G changed from its background (at the pixel or a horizontal
+  // neighbour), its gradient stands in for the grey one when stronger.
+  if (options_.chroma_background > 0.5 && !buffers_.low_rg_change.empty() && buffers_.low_rg_change.size() == gx.size()) {
+    cv::Sobel(buffers_.low_rg, buffers_.low_rg_dx, CV_32F, 1, 0, 3);
+    const float min_change = static_cast<float>(options_.chroma_change_min);
+    for (int y = 0; y < gx.rows; ++y) {
+      const float* ch = buffers_.low_rg_change.ptr<float>(y);
+      const float* d = buffers_.low_rg_dx.ptr<float>(y);
+      int16_t* g = gx.ptr<int16_t>(y);
+      for (int x = 0; x < gx.cols; ++x) {
+        const float most = std::max({ch[x], x > 0 ? ch[x - 1] : 0.0f, x + 1 < gx.cols ? ch[x + 1] : 0.0f});
+        if (most >= min_change && std::abs(d[x]) > std::abs(static_cast<float>(g[x])))
+          g[x] = cv::saturate_cast<int16_t>(d[x]);
+      }
+    }
+  }
   VerticalEdges(gx, st.interest, options_.edge_min_grey_per_px * kSobelPerGrey, st.low_edges, strength);
   st.stage_ms[static_cast<int>(Stage::kEdges)] = MsSince(t);
 

@@ -255,6 +255,7 @@ class CameraDetector {
  private:
   struct State {
     cv::Mat background;   // CV_32F low resolution
+    cv::Mat background_rg;  // CV_32F low resolution: R - G (colour cameras, chroma_background)
     cv::Mat previous;     // CV_8U low resolution
     std::vector<LowResFinger> last_fingers;  // the fingers last frame's tips came from (refined edges, last_tip)
     int background_frames = 0;  // frames the background has been learned over (0: it is the first frame)
@@ -262,6 +263,8 @@ class CameraDetector {
   static void CopyState(const State& from, State& to);
   const DetectorStages& Run(const cv::Mat& image, State& state);
   void Interest(State& state, const cv::Mat& image);
+  // R - G of a colour frame at low resolution into buffers_.low_rg (false for grey).
+  bool LowRedMinusGreen(const cv::Mat& image);
   void LowResLines();
   void HighRes(const cv::Mat& image);
 
@@ -280,8 +283,10 @@ class CameraDetector {
     std::vector<uint8_t> areas;                           // every window's area (DetectorStages::roi_fill: views of it)
     cv::Mat low_dx, low_dy;                               // the low-resolution image's gradients (its Canny curves)
     cv::Mat low_bgr, low_skin;                            // the frame sampled at low resolution, and its skin mask
+    cv::Mat low_rg, low_rg_change, low_rg_dx;             // CV_32F: R - G, each block's mean, and |that - its background|
     CannyScratch canny;
     std::vector<int16_t> sobel_rows;                      // Sobel3x3's scratch
+    std::vector<int16_t> rg_row_sums;                     // BlockMeanRedMinusGreen's scratch
   } buffers_;
   DetectorStages stages_;
 };

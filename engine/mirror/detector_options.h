@@ -18,6 +18,9 @@ struct DetectorOptions {
   double background_rate = 0.03;       // per frame: how fast the background adapts where nothing moves
   double background_diff_grey = 18;    // grey levels a pixel must differ from the background
   double frame_diff_grey = 10;         // grey levels of frame-to-frame change that mark motion
+  double chroma_background = 1;        // 1: a colour camera's R - G has a background of its own: where it changed the area is of interest and its gradient makes edges
+  double background_diff_chroma = 12;  // ... R - G levels a pixel must differ from that background to be of interest
+  double chroma_change_min = 8;        // ... and its horizontal gradient stands in for the grey one where stronger and R - G changed this much (at the pixel or a horizontal neighbour)
   double skin_background_slow = 1;     // 1: where a pixel is of a finger's colour the background learns as slowly as where something is of interest
   double keep_radius_px = 48;          // around last frame's tips the area stays of interest (still fingers)
   // --- low resolution: vertical edges, regions, lines ---

@@ -31,6 +31,50 @@ void AreaDownscale4(const cv::Mat& grey, cv::Mat& out) {
   }
 }
 
+void BlockMeanRedMinusGreen(const cv::Mat& bgr, int factor, cv::Mat& out, std::vector<int16_t>& row_sums) {
+  CV_Assert(bgr.type() == CV_8UC3 && factor >= 1 && factor <= 128);  // a column's sum over a block's rows fits 16 bits
+  const int cols = bgr.cols / factor, rows = bgr.rows / factor, w = cols * factor;
+  out.create(rows, cols, CV_32F);
+  row_sums.resize(static_cast<size_t>(w));
+  int16_t* sums = row_sums.data();
+  const float scale = 1.0f / static_cast<float>(factor * factor);
+  for (int y = 0; y < rows; ++y) {
+    // Per column, R - G summed over the block's rows ...
+    for (int k = 0; k < factor; ++k) {
+      const uint8_t* p = bgr.ptr<uint8_t>(y * factor + k);
+      int x = 0;
+#if CV_SIMD128
+      for (; x + 16 <= w; x += 16) {
+        cv::v_uint8x16 b, g, r;
+        cv::v_load_deinterleave(p + 3 * x, b, g, r);
+        cv::v_uint16x8 r0, r1, g0, g1;
+        cv::v_expand(r, r0, r1);
+        cv::v_expand(g, g0, g1);
+        cv::v_int16x8 d0 = cv::v_reinterpret_as_s16(r0) - cv::v_reinterpret_as_s16(g0);
+        cv::v_int16x8 d1 = cv::v_reinterpret_as_s16(r1) - cv::v_reinterpret_as_s16(g1);
+        if (k > 0) {
+          d0 = d0 + cv::v_load(sums + x);
+          d1 = d1 + cv::v_load(sums + x + 8);
+        }
+        cv::v_store(sums + x, d0);
+        cv::v_store(sums + x + 8, d1);
+      }
+#endif
+      for (; x < w; ++x) {
+        const int d = p[3 * x + 2] - p[3 * x + 1];
+        sums[x] = static_cast<int16_t>(k > 0 ? sums[x] + d : d);
+      }
+    }
+    // ... then over the block's columns.
+    float* o = out.ptr<float>(y);
+    for (int x = 0; x < cols; ++x) {
+      int total = 0;
+      for (int i = 0; i < factor; ++i) total += sums[x * factor + i];
+      o[x] = static_cast<float>(total) * scale;
+    }
+  }
+}
+
 void Sobel3x3(const cv::Mat& grey, cv::Mat& dx, cv::Mat& dy, std::vector<int16_t>& rows, bool replicate) {
   CV_Assert(grey.type() == CV_8U);
   const int w = grey.cols, h = grey.rows;

@@ -16,6 +16,13 @@ namespace mt::mirror {
 // cvRound does. Columns and rows past the last whole block are ignored.
 void AreaDownscale4(const cv::Mat& grey, cv::Mat& out);
 
+// R - G of an 8-bit BGR image at 1/factor of each side: each factor x factor
+// block's mean, CV_32F; what cv::resize(R - G as float, ..., INTER_AREA)
+// gives for an integer factor (the block's integer sum times 1/factor^2, so
+// exact for factors that are powers of two). Columns and rows past the last
+// whole block are ignored. `row_sums` is scratch kept by the caller.
+void BlockMeanRedMinusGreen(const cv::Mat& bgr, int factor, cv::Mat& out, std::vector<int16_t>& row_sums);
+
 // cv::Sobel(grey, dx, CV_16S, 1, 0, 3) and cv::Sobel(grey, dy, CV_16S, 0, 1,
 // 3) of an 8-bit grey image in one pass, the border reflected (101; with
 // `replicate`, BORDER_REPLICATE) at the image's own edges (BORDER_ISOLATED:

@@ -109,6 +109,17 @@ void BM_AreaDownscale4(benchmark::State& state) {
     i = (i + 1) % Greys().size();
   }
 }
+// R - G at low resolution (chroma_background), each 4x4 block's mean.
+void BM_BlockMeanRedMinusGreen4(benchmark::State& state) {
+  cv::Mat small;
+  std::vector<int16_t> scratch;
+  size_t i = 0;
+  for (auto _ : state) {
+    mt::mirror::BlockMeanRedMinusGreen(Preloaded().images[i], 4, small, scratch);
+    benchmark::DoNotOptimize(small.data);
+    i = (i + 1) % Preloaded().images.size();
+  }
+}
 void BM_CvResizeArea(benchmark::State& state) {
   cv::Mat small;
   size_t i = 0;
@@ -182,6 +193,7 @@ BENCHMARK(BM_MultiresNoise5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvCannyHough)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AreaDownscale4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CvResizeArea)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BlockMeanRedMinusGreen4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Sobel3x3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CvSobel)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Canny16)->Unit(benchmark::kMicrosecond);

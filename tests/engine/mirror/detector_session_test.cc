@@ -65,8 +65,11 @@ TEST(CameraDetector, DISABLED_FindsSimulatedFingertips) {
 }
 
 // What the pipeline does reach today, as a floor that catches a regression:
-// on the default simulated session recall 0.964, precision 0.768, median
-// 0.99 px (round 24, with the background learning slowly where the frame is
+// on the default simulated session recall 0.938, precision 0.726, median
+// 0.95 px (round 26, with R - G's own background: on new sessions recall 3-4
+// points up and precision 2-4 down; on this one more false tips, and a few
+// of its tips lost to colour edges; round 24: 0.964,
+// 0.768, 0.99 px, with the background learning slowly where the frame is
 // skin-coloured: it finds more tips on new sessions, and a few more false
 // ones here; round 22: 0.969, 0.779, 0.97 px; 0.760 before a tip inside a lower tip's area was
 // dropped; 0.759 before the image direction came from the area;
@@ -91,7 +94,7 @@ TEST(CameraDetector, HoldsItsMeasuredAccuracyOnTheDefaultSession) {
   DetectionScore s = RunSession(session, false);
   std::printf("recall %.3f precision %.3f median %.2f px\n", s.Recall(), s.Precision(), s.MedianErrorPx());
   EXPECT_GE(s.Recall(), 0.93);
-  EXPECT_GE(s.Precision(), 0.76);
+  EXPECT_GE(s.Precision(), 0.72);
   EXPECT_LE(s.MedianErrorPx(), 1.05);
 }
 

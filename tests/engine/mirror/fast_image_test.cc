@@ -185,6 +185,32 @@ TEST(Canny16, WritesIntoAViewOfALargerBuffer) {
   EXPECT_EQ(buffer.at<uint8_t>(80, 90), 7);
 }
 
+// R - G at low resolution is OpenCV's area resize of R - G, bit for bit for
+// factors 2 and 4, on noise and on a simulated frame, with a width that is not
+// a whole number of blocks or SIMD lanes.
+TEST(FastImage, BlockMeanRedMinusGreenIsOpenCvsAreaResize) {
+  cv::Mat noise(122, 250, CV_8UC3);
+  cv::randu(noise, 0, 256);
+  const cv::Mat frame = sim::SimSource(sim::SimSourceOptions{}).Render(0).frames[0].image;
+  std::vector<int16_t> scratch;
+  const cv::Mat* images[] = {&noise, &frame};
+  for (const cv::Mat* image : images) {
+    cv::Mat ch[3], r, g;
+    cv::split(*image, ch);
+    ch[2].convertTo(r, CV_32F);
+    ch[1].convertTo(g, CV_32F);
+    const cv::Mat rg = r - g;
+    for (int factor : {1, 2, 4}) {
+      cv::Mat ours, ref;
+      BlockMeanRedMinusGreen(*image, factor, ours, scratch);
+      const cv::Size low(image->cols / factor, image->rows / factor);
+      cv::resize(rg(cv::Rect(0, 0, low.width * factor, low.height * factor)), ref, low, 0, 0, cv::INTER_AREA);
+      ASSERT_EQ(ours.size(), low);
+      EXPECT_EQ(cv::norm(ours, ref, cv::NORM_INF), 0.0) << "factor " << factor << ", " << image->cols << " wide";
+    }
+  }
+}
+
 // The detector's interest areas and change image, computed in one pass, are
 // the OpenCV expressions of the background model bit for bit: the model is
 // run here in those expressions beside the detector, frame after frame.
@@ -194,16 +220,28 @@ TEST(CameraDetector, InterestIsTheOpenCvBackgroundModelBitForBit) {
   const int cam = 1;
   const DetectorOptions o;
   CameraDetector det(o, MirrorGeometry(rig.cameras[cam], rig.display), 4);
-  cv::Mat background, previous;
+  cv::Mat background, previous, background_rg;
   std::vector<cv::Point2d> last_tips;
   int compared = 0;
+  // R - G, each block's mean (chroma_background)
+  auto red_minus_green = [](const cv::Mat& bgr, cv::Size low) {
+    cv::Mat ch[3], r, g, rg, out;
+    cv::split(bgr, ch);
+    ch[2].convertTo(r, CV_32F);
+    ch[1].convertTo(g, CV_32F);
+    rg = r - g;
+    cv::resize(rg, out, low, 0, 0, cv::INTER_AREA);
+    return out;
+  };
   for (int f = 0; f < 40; ++f) {
     const cv::Mat image = src.Render(f).frames[cam].image;
     const DetectorStages& st = det.Process(image);
     const cv::Mat& grey = st.low_grey;
+    const cv::Mat rg = red_minus_green(image, grey.size());
     if (f == 0) {
       grey.convertTo(background, CV_32F);
       previous = grey.clone();
+      background_rg = rg.clone();
     } else {
       const double mean_now = cv::mean(grey)[0];
       const double gain_bg = std::clamp(mean_now / std::max(1.0, cv::mean(background)[0]), 0.5, 2.0);
@@ -213,7 +251,10 @@ TEST(CameraDetector, InterestIsTheOpenCvBackgroundModelBitForBit) {
       cv::absdiff(grey_f, background * gain_bg, diff_bg);
       previous.convertTo(prev_f, CV_32F, gain_prev);
       cv::absdiff(grey_f, prev_f, diff_prev);
-      cv::Mat interest = (diff_bg > o.background_diff_grey) | (diff_prev > o.frame_diff_grey);
+      cv::Mat diff_rg;
+      cv::absdiff(rg, background_rg * gain_bg, diff_rg);
+      cv::Mat interest =
+          (diff_bg > o.background_diff_grey) | (diff_prev > o.frame_diff_grey) | (diff_rg > o.background_diff_chroma);
       for (const cv::Point2d& p : last_tips)
         cv::circle(interest, cv::Point(cvRound((p.x - 1.5) / 4), cvRound((p.y - 1.5) / 4)),
                    std::max(1, cvRound(o.keep_radius_px / 4)), cv::Scalar(255), cv::FILLED);
@@ -231,6 +272,8 @@ TEST(CameraDetector, InterestIsTheOpenCvBackgroundModelBitForBit) {
       }
       cv::Mat delta = grey_f - background;
       background += delta.mul(rate);
+      cv::Mat delta_rg = rg - background_rg;
+      background_rg += delta_rg.mul(rate);
       previous = grey.clone();
       ++compared;
     }
@@ -239,6 +282,7 @@ TEST(CameraDetector, InterestIsTheOpenCvBackgroundModelBitForBit) {
   }
   EXPECT_EQ(compared, 39);
   EXPECT_GT(o.skin_background_slow, 0.5);  // the default: the reference above has it
+  EXPECT_GT(o.chroma_background, 0.5);     // likewise
 }
 
 // A finger the detector misses for a while must not be learned into the
@@ -249,6 +293,7 @@ TEST(CameraDetector, AStillFingerColouredPatchIsLearnedIntoTheBackgroundSlowly) 
   auto change_after = [](double slow) {
     DetectorOptions o;
     o.skin_background_slow = slow;
+    o.chroma_background = 0;  // its colour would make the patch of interest anyway
     CameraDetector det(o, std::nullopt, 4);
     cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(120, 120, 120));
     det.Process(frame);
@@ -285,6 +330,36 @@ TEST(CameraDetector, ChangeNearSaysWhereTheFrameDiffersFromTheLearnedBackground)
   EXPECT_LT(det.ChangeNear({120, 120}), 1.0) << "the post is still the background";
   EXPECT_LT(det.ChangeNear({200, 300}), 1.0) << "only near the new patch";
   EXPECT_TRUE(std::isinf(det.ChangeNear({-50, 300}))) << "outside the image";
+}
+
+// A finger as bright as the wall behind it differs from it in colour only:
+// with chroma_background its area is of interest and its sides are edges,
+// where a skin-coloured post that was there all along gives neither.
+TEST(CameraDetector, AFingerAsBrightAsTheWallIsFoundByItsColour) {
+  auto run = [](double chroma, cv::Mat* interest, cv::Mat* edges) {
+    DetectorOptions o;
+    o.chroma_background = chroma;
+    CameraDetector det(o, std::nullopt, 4);
+    cv::Mat frame(480, 640, CV_8UC3, cv::Scalar(100, 100, 100));       // grey 100
+    frame(cv::Rect(120, 160, 40, 160)).setTo(cv::Scalar(85, 86, 140));  // a skin-coloured post, grey 102
+    for (int f = 0; f < 30; ++f) det.Process(frame);
+    frame(cv::Rect(400, 160, 40, 160)).setTo(cv::Scalar(85, 86, 140));  // a finger of the same colour appears
+    const DetectorStages& st = det.Process(frame);
+    *interest = st.interest.clone();
+    *edges = st.low_edges.clone();
+  };
+  cv::Mat in_on, edges_on, in_off, edges_off;
+  run(1, &in_on, &edges_on);
+  run(0, &in_off, &edges_off);
+  const cv::Rect finger_low(98, 44, 14, 32), post_low(26, 44, 16, 32);  // low resolution: the finger dilated, about the post
+  EXPECT_EQ(cv::countNonZero(in_off(finger_low)), 0) << "2 grey levels: no change, no motion";
+  EXPECT_EQ(cv::countNonZero(edges_off), 0);
+  EXPECT_EQ(cv::countNonZero(in_on(finger_low)), finger_low.area());
+  EXPECT_EQ(cv::countNonZero(in_on(post_low)), 0) << "the post is the background";
+  // Both sides, low-resolution columns 100 and 110, are vertical edges over most of the finger's 40 rows.
+  EXPECT_GE(cv::countNonZero(edges_on(cv::Rect(99, 40, 3, 40))), 30);
+  EXPECT_GE(cv::countNonZero(edges_on(cv::Rect(109, 40, 3, 40))), 30);
+  EXPECT_EQ(cv::countNonZero(edges_on(cv::Rect(0, 0, 80, 120))), 0) << "none at the post";
 }
 
 }  // namespace
