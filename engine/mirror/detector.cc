@@ -818,7 +818,6 @@ std::vector<cv::Rect> WindowGroups(const std::vector<cv::Rect>& windows) {
   return boxes;
 }
 
-
 }  // namespace
 
 CameraDetector::CameraDetector(DetectorOptions options, std::optional<MirrorGeometry> geometry, int factor)
@@ -907,8 +906,8 @@ double CameraDetector::ChangeNear(const cv::Point2d& px) const {
 }
 
 bool CameraDetector::LowRedMinusGreen(const cv::Mat& image) {
-  // a sample of a few pixels a block was too noisy: at sensor noise 5 its
-  // gradients made edges inside every hand
+  // Each block's mean, not a sample of a few of its pixels: that was too
+  // noisy, at sensor noise 5 its gradients made edges inside every hand.
   if (image.type() != CV_8UC3 || factor_ > 128) return false;
   BlockMeanRedMinusGreen(image, factor_, buffers_.low_rg, buffers_.rg_row_sums);
   return true;
