@@ -1,10 +1,10 @@
 #include "engine/mirror/detector.h"
 
 #include <algorithm>
-#include <limits>
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
@@ -916,17 +916,23 @@ bool CameraDetector::LowRedMinusGreen(const cv::Mat& image) {
 void CameraDetector::Interest(State& state, const cv::Mat& image) {
   DetectorStages& st = stages_;
   const cv::Mat& grey = st.low_grey;
+  // The red-green difference has a background of its own, learned the same
+  // way: a finger as bright as the wall behind it still differs in colour,
+  // and a skin-coloured bezel, which does not change, does not. Without
+  // history (the first frame, or the option just turned on) it starts as
+  // this frame.
+  const bool chroma = options_.chroma_background > 0.5 && LowRedMinusGreen(image);
+  if (!chroma) {
+    state.background_rg.release();
+    buffers_.low_rg_change.release();
+  } else if (state.background_rg.size() != grey.size()) {
+    buffers_.low_rg.copyTo(state.background_rg);
+  }
   if (state.background.empty() || state.background.size() != grey.size()) {
     // No history yet: everything is of interest once.
     grey.convertTo(state.background, CV_32F);
     state.previous = grey.clone();
-    if (options_.chroma_background > 0.5 && LowRedMinusGreen(image)) {
-      buffers_.low_rg.copyTo(state.background_rg);
-      buffers_.low_rg_change = cv::Mat::zeros(grey.size(), CV_32F);
-    } else {
-      state.background_rg.release();
-      buffers_.low_rg_change.release();
-    }
+    if (chroma) buffers_.low_rg_change = cv::Mat::zeros(grey.size(), CV_32F);
     st.interest = cv::Mat(grey.size(), CV_8U, cv::Scalar(255));
     st.first_frame = true;
     state.background_frames = 0;
@@ -945,24 +951,8 @@ void CameraDetector::Interest(State& state, const cv::Mat& image) {
   // (or, with chroma_background, R - G changed by background_diff_chroma).
   const float g_bg = static_cast<float>(gain_bg), g_prev = static_cast<float>(gain_prev);
   const float t_bg = static_cast<float>(options_.background_diff_grey), t_prev = static_cast<float>(options_.frame_diff_grey);
-  // The red-green difference has a background of its own, learned the same
-  // way: a finger as bright as the wall behind it still differs in colour,
-  // and a skin-coloured bezel, which does not change, does not.
-  const bool chroma = options_.chroma_background > 0.5 && LowRedMinusGreen(image) &&
-                      state.background_rg.size() == grey.size();
-  if (chroma) {
-    buffers_.low_rg_change.create(grey.size(), CV_32F);
-    for (int y = 0; y < grey.rows; ++y) {
-      const float* rg = buffers_.low_rg.ptr<float>(y);
-      const float* brg = state.background_rg.ptr<float>(y);
-      float* ch = buffers_.low_rg_change.ptr<float>(y);
-      for (int x = 0; x < grey.cols; ++x) ch[x] = std::abs(rg[x] - brg[x] * g_bg);
-    }
-  } else {
-    state.background_rg.release();
-    buffers_.low_rg_change.release();
-  }
   const float t_chroma = static_cast<float>(options_.background_diff_chroma);
+  if (chroma) buffers_.low_rg_change.create(grey.size(), CV_32F);
   st.change.create(grey.size(), CV_32F);
   cv::Mat interest(grey.size(), CV_8U);
   for (int y = 0; y < grey.rows; ++y) {
@@ -977,10 +967,13 @@ void CameraDetector::Interest(State& state, const cv::Mat& image) {
       ch[x] = d_bg;
       in[x] = (d_bg > t_bg) | (d_prev > t_prev) ? 255 : 0;
     }
-    if (chroma) {
-      const float* crg = buffers_.low_rg_change.ptr<float>(y);
-      for (int x = 0; x < grey.cols; ++x)
-        if (crg[x] > t_chroma) in[x] = 255;
+    if (!chroma) continue;
+    const float* rg = buffers_.low_rg.ptr<float>(y);
+    const float* brg = state.background_rg.ptr<float>(y);
+    float* crg = buffers_.low_rg_change.ptr<float>(y);
+    for (int x = 0; x < grey.cols; ++x) {
+      crg[x] = std::abs(rg[x] - brg[x] * g_bg);
+      if (crg[x] > t_chroma) in[x] = 255;
     }
   }
   // Keep where a finger was found last frame: a finger resting on the glass
@@ -1032,7 +1025,8 @@ void CameraDetector::LowResLines() {
   cv::Sobel(st.low_grey, gx, CV_16S, 1, 0, 3);
   // Where R - G changed from its background (at the pixel or a horizontal
   // neighbour), its gradient stands in for the grey one when stronger.
-  if (options_.chroma_background > 0.5 && !buffers_.low_rg_change.empty() && buffers_.low_rg_change.size() == gx.size()) {
+  // (Interest leaves that change empty without chroma_background or colour.)
+  if (!buffers_.low_rg_change.empty()) {
     cv::Sobel(buffers_.low_rg, buffers_.low_rg_dx, CV_32F, 1, 0, 3);
     const float min_change = static_cast<float>(options_.chroma_change_min);
     for (int y = 0; y < gx.rows; ++y) {

@@ -185,9 +185,23 @@ TEST(Canny16, WritesIntoAViewOfALargerBuffer) {
   EXPECT_EQ(buffer.at<uint8_t>(80, 90), 7);
 }
 
+// R - G of an 8-bit BGR image as float, area-resized to 1/factor of each
+// side (the whole blocks): the reference for BlockMeanRedMinusGreen and the
+// detector's R - G background.
+cv::Mat RedMinusGreenAreaResized(const cv::Mat& bgr, int factor) {
+  cv::Mat ch[3], r, g, out;
+  cv::split(bgr, ch);
+  ch[2].convertTo(r, CV_32F);
+  ch[1].convertTo(g, CV_32F);
+  const cv::Mat rg = r - g;
+  const cv::Size low(bgr.cols / factor, bgr.rows / factor);
+  cv::resize(rg(cv::Rect(0, 0, low.width * factor, low.height * factor)), out, low, 0, 0, cv::INTER_AREA);
+  return out;
+}
+
 // R - G at low resolution is OpenCV's area resize of R - G, bit for bit for
-// factors 2 and 4, on noise and on a simulated frame, with a width that is not
-// a whole number of blocks or SIMD lanes.
+// factors 1, 2 and 4, on noise and on a simulated frame, with a width that is
+// not a whole number of blocks or SIMD lanes.
 TEST(FastImage, BlockMeanRedMinusGreenIsOpenCvsAreaResize) {
   cv::Mat noise(122, 250, CV_8UC3);
   cv::randu(noise, 0, 256);
@@ -195,17 +209,11 @@ TEST(FastImage, BlockMeanRedMinusGreenIsOpenCvsAreaResize) {
   std::vector<int16_t> scratch;
   const cv::Mat* images[] = {&noise, &frame};
   for (const cv::Mat* image : images) {
-    cv::Mat ch[3], r, g;
-    cv::split(*image, ch);
-    ch[2].convertTo(r, CV_32F);
-    ch[1].convertTo(g, CV_32F);
-    const cv::Mat rg = r - g;
     for (int factor : {1, 2, 4}) {
-      cv::Mat ours, ref;
+      cv::Mat ours;
       BlockMeanRedMinusGreen(*image, factor, ours, scratch);
-      const cv::Size low(image->cols / factor, image->rows / factor);
-      cv::resize(rg(cv::Rect(0, 0, low.width * factor, low.height * factor)), ref, low, 0, 0, cv::INTER_AREA);
-      ASSERT_EQ(ours.size(), low);
+      const cv::Mat ref = RedMinusGreenAreaResized(*image, factor);
+      ASSERT_EQ(ours.size(), cv::Size(image->cols / factor, image->rows / factor));
       EXPECT_EQ(cv::norm(ours, ref, cv::NORM_INF), 0.0) << "factor " << factor << ", " << image->cols << " wide";
     }
   }
@@ -223,21 +231,11 @@ TEST(CameraDetector, InterestIsTheOpenCvBackgroundModelBitForBit) {
   cv::Mat background, previous, background_rg;
   std::vector<cv::Point2d> last_tips;
   int compared = 0;
-  // R - G, each block's mean (chroma_background)
-  auto red_minus_green = [](const cv::Mat& bgr, cv::Size low) {
-    cv::Mat ch[3], r, g, rg, out;
-    cv::split(bgr, ch);
-    ch[2].convertTo(r, CV_32F);
-    ch[1].convertTo(g, CV_32F);
-    rg = r - g;
-    cv::resize(rg, out, low, 0, 0, cv::INTER_AREA);
-    return out;
-  };
   for (int f = 0; f < 40; ++f) {
     const cv::Mat image = src.Render(f).frames[cam].image;
     const DetectorStages& st = det.Process(image);
     const cv::Mat& grey = st.low_grey;
-    const cv::Mat rg = red_minus_green(image, grey.size());
+    const cv::Mat rg = RedMinusGreenAreaResized(image, 4);  // chroma_background
     if (f == 0) {
       grey.convertTo(background, CV_32F);
       previous = grey.clone();
