@@ -76,7 +76,7 @@ void MirrorPipeline::Finish(MirrorFrameResult& r, std::chrono::steady_clock::tim
   std::vector<std::vector<stereo::ViewDetection>> views(n);
   for (size_t c = 0; c < n; ++c) {
     cams.push_back(&models_[c]);
-    for (const auto& d : r.detections[c]) views[c].push_back({d.tip_px, d.yaw_deg, d.score});
+    for (const auto& d : r.detections[c]) views[c].push_back({d.tip_px, d.yaw_deg, d.score, d.width_px});
   }
   // Where a camera's detector found nothing, its pixels still say whether a
   // finger is there: skin (the detector's own test) in the 3x3 around a

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <set>
 #include <tuple>
 #include <stdexcept>
@@ -27,6 +28,7 @@ const CorrespondenceOptionInfo kTable[] = {
     {"silent_penalty", "cost", "A camera that should see a hypothesis but has no tip near it counts this much against it (a new two-view tip needs a cost under 1.5)", &O::silent_penalty, 0, 5},
     {"no_finger_penalty", "cost", "A camera that should see a hypothesis and shows no finger colour along its last 8 mm counts this much against it (1.5: never taken; 0: off)", &O::no_finger_penalty, 0, 5},
     {"evidence_change_grey", "grey", "... and a finger's colour there counts fully only where the camera's image differs at least this much from its learned background, else three quarters: the scene behind (a wooden bezel, a post) is often of skin's colour, but it does not move; a finger of the background's brightness does not differ either (0: colour alone)", &O::evidence_change_grey, 0, 128},
+    {"max_width_mm", "mm", "A hypothesis whose every view sees the finger wider than this across its tip (each view's width in pixels at the point's distance from that camera) is not a fingertip but the round end of a fist or a palm, which two cameras see as tips and whose rays meet as well (0: off)", &O::max_width_mm, 0, 200},
 };
 }  // namespace
 
@@ -187,6 +189,18 @@ std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cams,
           if (!t || t->rms_px > o.max_reprojection_px) continue;
           const cv::Point3d& p = t->point_in_display;
           if (!in_volume({p.x, p.y, p.z})) continue;  // out-of-bounds depth
+          // Too wide in every view, at the distance the point lies from each
+          // camera: a hand's broad round end, not a finger's.
+          if (o.max_width_mm > 0) {
+            double narrowest = std::numeric_limits<double>::infinity();
+            for (int c = 0; c < nc; ++c) {
+              if (idx[c] < 0) continue;
+              const ViewDetection& d = det[c][idx[c]];
+              const double depth = cams[c]->ToCamera(p)[2];
+              narrowest = d.width_px > 0 && depth > 0 ? std::min(narrowest, d.width_px * depth / cams[c]->camera_matrix(0, 0)) : 0.0;
+            }
+            if (narrowest > o.max_width_mm) continue;
+          }
           Fingertip3d h;
           h.point_in_display = p;
           h.detection = idx;

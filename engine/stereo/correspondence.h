@@ -30,6 +30,7 @@ struct ViewDetection {
   cv::Point2d px;          // where the camera sees the tip
   double yaw_deg = 0;      // image direction knuckle to tip
   double score = 1;
+  double width_px = 0;     // the finger's width across the tip as this camera sees it (0: unknown)
 };
 
 struct CorrespondenceOptions {
@@ -46,6 +47,7 @@ struct CorrespondenceOptions {
   double silent_penalty = 0.9;    // cost of a camera that should see the point and has no tip near it
   double no_finger_penalty = 1.5; // cost of a camera that should see the point and shows no finger colour there (0: off)
   double evidence_change_grey = 6; // ... a finger's colour counts fully only where the image differs this much from that camera's background, else three quarters (0: colour alone)
+  double max_width_mm = 28;       // a hypothesis every view of which sees a finger wider than this, at the point's distance, is a hand's broad end (0: off)
   // Throws std::invalid_argument naming the first field out of its range.
   void Check() const;
 };

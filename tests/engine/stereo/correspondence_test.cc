@@ -165,6 +165,37 @@ TEST(Correspond, ACameraThatCannotSeeThePointIsNotAsked) {
   EXPECT_LT(cv::norm(r[0].point_in_display - tip), 0.01);
 }
 
+// The round lower end of a fist or a palm looks like a fingertip to two
+// cameras, and their rays meet there as well as a finger's do. Its width
+// does not: every view's width across the tip, at the distance the point
+// lies from that camera, is a hand's (here 45 mm), not a finger's. One view
+// that sees a finger's width keeps the hypothesis (the other's window may
+// have spanned two fingers); widths not known (detections from elsewhere)
+// decide nothing.
+TEST(Correspond, AHypothesisEveryViewSeesAsWideAsAHandIsNoFingertip) {
+  Rig rig;
+  const cv::Point3d tip(200, 150, 25);
+  auto det = TwoViews(rig, tip);
+  auto width_px = [&](int c, double mm) { return mm * rig.models[c].camera_matrix(0, 0) / rig.models[c].ToCamera(tip)[2]; };
+  CorrespondenceOptions o;
+  o.max_width_mm = 28;
+  o.no_finger_penalty = 0;
+  auto found = [&]() {
+    const auto r = Correspond(rig.cams, det, rig.display, {}, o);
+    return r.size() == 1 && cv::norm(r[0].point_in_display - tip) < 0.01;
+  };
+  EXPECT_TRUE(found()) << "widths unknown";
+  for (int c = 0; c < 2; ++c) det[c][0].width_px = width_px(c, 15);
+  EXPECT_TRUE(found()) << "a finger's width";
+  for (int c = 0; c < 2; ++c) det[c][0].width_px = width_px(c, 45);
+  EXPECT_FALSE(found()) << "a hand's width in both views";
+  det[1][0].width_px = width_px(1, 20);
+  EXPECT_TRUE(found()) << "one view sees a finger";
+  det[1][0].width_px = width_px(1, 45);
+  o.max_width_mm = 0;
+  EXPECT_TRUE(found()) << "off";
+}
+
 // The finger's 3D direction comes from every view's image direction: one
 // view's far off (its window's edge another finger's) no longer decides it
 // when two others agree (here 10 deg off; from the first two views alone, as
