@@ -33,6 +33,11 @@ cv::Vec3d CameraModel::ToCamera(const cv::Point3d& p) const {
   return cam_from_display_R * cv::Vec3d(p.x, p.y, p.z) + cam_from_display_t;
 }
 
+double CameraModel::PxPerMm(const cv::Point3d& p) const {
+  const double depth = ToCamera(p)[2];
+  return depth > 1e-6 ? camera_matrix(0, 0) / depth : 0.0;
+}
+
 cv::Vec3d CameraModel::CenterInDisplay() const { return -(cam_from_display_R.t() * cam_from_display_t); }
 
 cv::Point2d CameraModel::Undistort(const cv::Point2d& pixel) const {

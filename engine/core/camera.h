@@ -25,6 +25,10 @@ struct CameraModel {
   // The point in camera coordinates (mm); z > 0 is in front of the camera.
   cv::Vec3d ToCamera(const cv::Point3d& point_in_display) const;
 
+  // Image pixels per mm across the view at a point (fx over its depth; 0
+  // behind the camera): how wide something there of a given size looks.
+  double PxPerMm(const cv::Point3d& point_in_display) const;
+
   // The camera centre in the display frame (mm).
   cv::Vec3d CenterInDisplay() const;
 

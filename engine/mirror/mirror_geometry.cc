@@ -102,10 +102,7 @@ double MirrorGeometry::MirrorDirectionDeg(const cv::Point2d& px) const {
   return std::atan(down.x / down.y) * 180.0 / CV_PI;
 }
 
-double MirrorGeometry::PxPerMm(const cv::Point3d& p) const {
-  double depth = camera_.ToCamera(p)[2];
-  return depth > 1e-6 ? camera_.camera_matrix(0, 0) / depth : 0.0;
-}
+double MirrorGeometry::PxPerMm(const cv::Point3d& p) const { return camera_.PxPerMm(p); }
 
 double MirrorGeometry::DepressionRad(const cv::Point2d& px) const {
   return std::asin(std::clamp(-camera_.RayInDisplay(px)[2], -1.0, 1.0));

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <limits>
 #include <set>
 #include <tuple>
 #include <stdexcept>
@@ -191,15 +190,15 @@ std::vector<Fingertip3d> Correspond(const std::vector<const CameraModel*>& cams,
           if (!in_volume({p.x, p.y, p.z})) continue;  // out-of-bounds depth
           // Too wide in every view, at the distance the point lies from each
           // camera: a hand's broad round end, not a finger's.
+          // A view whose width is unknown (0) keeps the hypothesis.
           if (o.max_width_mm > 0) {
-            double narrowest = std::numeric_limits<double>::infinity();
-            for (int c = 0; c < nc; ++c) {
+            bool narrow = false;
+            for (int c = 0; c < nc && !narrow; ++c) {
               if (idx[c] < 0) continue;
-              const ViewDetection& d = det[c][idx[c]];
-              const double depth = cams[c]->ToCamera(p)[2];
-              narrowest = d.width_px > 0 && depth > 0 ? std::min(narrowest, d.width_px * depth / cams[c]->camera_matrix(0, 0)) : 0.0;
+              const double px_per_mm = cams[c]->PxPerMm(p), width_px = det[c][idx[c]].width_px;
+              narrow = width_px <= 0 || px_per_mm <= 0 || width_px <= o.max_width_mm * px_per_mm;
             }
-            if (narrowest > o.max_width_mm) continue;
+            if (!narrow) continue;
           }
           Fingertip3d h;
           h.point_in_display = p;
