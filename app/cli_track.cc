@@ -12,6 +12,7 @@
 #include "engine/io/session.h"
 #include "engine/io/source.h"
 #include "engine/io/tuio.h"
+#include "engine/mirror/detection_score.h"
 #include "engine/pipeline/mirror_pipeline.h"
 #include "engine/pipeline/settings.h"
 #include "engine/track/track_score.h"
@@ -32,6 +33,12 @@ struct TrackRun {
   std::vector<double> latency_ms;
   double detect_ms = 0, correspond_ms = 0, track_ms = 0;
   std::optional<track::TrackScore> score;
+  // eval, with the detector (not --oracle-views): each camera's 2D
+  // detections against the tips it sees unhidden, and where the missed ones
+  // were lost (mirror::WhyMissed).
+  std::vector<mirror::DetectionScore> score_2d;  // per camera (cameras)
+  std::vector<std::string> cameras;
+  std::map<std::string, int> missed_2d;
 };
 
 TrackRun Run(const TrackArgs& a, bool want_score) {
@@ -71,6 +78,7 @@ TrackRun Run(const TrackArgs& a, bool want_score) {
   for (const auto& g : s.groundtruth) tips_by_frame[g.frame][g.id] = &g;
 
   TrackRun r;
+  r.cameras = s.info.cameras;
   SessionSource src(a.session);
   ProgressBar bar(want_score ? "eval" : "track");
   std::vector<std::string> last_error(s.info.cameras.size());
@@ -124,6 +132,19 @@ TrackRun Run(const TrackArgs& a, bool want_score) {
       else std::fprintf(stderr, "mirrortrack: warning: TUIO %s: %s\n", a.tuio.c_str(), err.c_str());
     }
     if (scorer) scorer->Add(f, 1.0 / std::max(1.0, s.info.fps), res->tracks);
+    if (scorer && a.oracle_noise_px < 0) {
+      r.score_2d.resize(s.info.cameras.size());
+      for (size_t c = 0; c < s.info.cameras.size() && c < res->detections.size(); ++c) {
+        if (!res->camera_errors[c].empty()) continue;  // no image: nothing to score
+        std::vector<cv::Point2d> truth, found;
+        for (const GroundTruthViewRow* v : views_by_frame[f])
+          if (!v->hidden && v->camera == s.info.cameras[c]) truth.emplace_back(v->u, v->v);
+        for (const auto& d : res->detections[c]) found.push_back(d.tip_px);
+        std::vector<int> missed;
+        r.score_2d[c].Add(mirror::ScoreDetections(found, truth, 6.0, &missed));
+        for (int k : missed) ++r.missed_2d[mirror::WhyMissed(pipe.stages(c), truth[static_cast<size_t>(k)]).Name()];
+      }
+    }
   }
   bar.Update(s.info.frames, s.info.frames);
   if (r.frames == 0) throw InputError(a.session, "", "no frames: nothing to track");
@@ -184,6 +205,25 @@ int RunEval(const TrackArgs& a) {
     bands.push_back(band);
   }
   j["by_height"] = bands;
+  if (!r.score_2d.empty()) {
+    // The 2D detector alone: per camera, and pooled.
+    auto scored = [](const mirror::DetectionScore& d) {
+      return nlohmann::json{{"tips", d.truths},         {"detections", d.detections},
+                            {"matched", d.matched},     {"recall", d.Recall()},
+                            {"precision", d.Precision()}, {"median_error_px", d.MedianErrorPx()}};
+    };
+    mirror::DetectionScore all;
+    nlohmann::json cameras = nlohmann::json::object();
+    for (size_t c = 0; c < r.score_2d.size(); ++c) {
+      all.Add(r.score_2d[c]);
+      cameras[r.cameras[c]] = scored(r.score_2d[c]);
+    }
+    nlohmann::json d2 = scored(all);
+    d2["match_px"] = 6.0;
+    d2["cameras"] = cameras;
+    d2["missed_by_stage"] = r.missed_2d;
+    j["detections_2d"] = d2;
+  }
   if (a.oracle_noise_px >= 0) j["oracle_views_noise_px"] = a.oracle_noise_px;
   PrintSummary(j);
   return 0;

@@ -36,7 +36,7 @@ mt_add_test(mirror_test
   SOURCES engine/mirror/edge_lines_test.cc engine/mirror/reflection_pairs_test.cc engine/mirror/mirror_geometry_test.cc
           engine/mirror/detector_options_test.cc engine/mirror/fill_finger_test.cc
           engine/mirror/detector_session_test.cc engine/mirror/skin_gate_test.cc engine/mirror/detector_windows_test.cc
-          engine/mirror/fast_image_test.cc
+          engine/mirror/fast_image_test.cc engine/mirror/detection_score_test.cc
   DEPS mt_mirror mt_sim)
 add_executable(detector_bench bench/detector_bench.cc)
 target_link_libraries(detector_bench PRIVATE mt_mirror mt_sim benchmark::benchmark)

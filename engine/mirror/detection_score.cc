@@ -20,7 +20,7 @@ double DetectionScore::MedianErrorPx() const {
 }
 
 DetectionScore ScoreDetections(const std::vector<cv::Point2d>& detected, const std::vector<cv::Point2d>& truth,
-                               double match_px) {
+                               double match_px, std::vector<int>* unmatched) {
   DetectionScore s;
   s.truths = static_cast<int>(truth.size());
   s.detections = static_cast<int>(detected.size());
@@ -38,7 +38,46 @@ DetectionScore ScoreDetections(const std::vector<cv::Point2d>& detected, const s
     ++s.matched;
     s.errors_px.push_back(d);
   }
+  if (unmatched) {
+    unmatched->clear();
+    for (int j = 0; j < s.truths; ++j)
+      if (!used_t[j]) unmatched->push_back(j);
+  }
   return s;
+}
+
+std::string Miss::Name() const {
+  switch (cause) {
+    case MissCause::kNoWindow: return "no window";
+    case MissCause::kWindow: return std::string("window: ") + kWindowOutcomeNames[static_cast<int>(outcome)];
+    case MissCause::kDropped: return "dropped";
+    case MissCause::kOffTarget: return "tip off target";
+  }
+  return "?";
+}
+
+Miss WhyMissed(const DetectorStages& st, const cv::Point2d& p, double match_px, double off_target_px) {
+  Miss m;
+  for (const Detection& d : st.tip_candidates)
+    if (cv::norm(d.tip_px - p) <= match_px) return {MissCause::kDropped, WindowOutcome::kTip};
+  int furthest = -1;
+  bool tip_near = false;
+  const size_t n = std::min({st.rois.size(), st.roi_outcome.size(), st.roi_bottom.size()});
+  for (size_t i = 0; i < n; ++i) {
+    // The window, and the few pixels around it its tip may be moved by (the
+    // tip is placed on the finger's rounded end, from the area's lowest row).
+    const cv::Rect r(st.rois[i].x - 3, st.rois[i].y - 3, st.rois[i].width + 6, st.rois[i].height + 6);
+    if (!r.contains(cv::Point(cvRound(p.x), cvRound(p.y)))) continue;
+    const WindowOutcome o = st.roi_outcome[i];
+    if (o == WindowOutcome::kTip) {
+      if (cv::norm(st.roi_bottom[i] - p) > off_target_px) continue;  // another finger's
+      tip_near = true;
+    }
+    furthest = std::max(furthest, static_cast<int>(o));
+  }
+  if (tip_near) return {MissCause::kOffTarget, WindowOutcome::kTip};
+  if (furthest < 0) return m;
+  return {MissCause::kWindow, static_cast<WindowOutcome>(furthest)};
 }
 
 }  // namespace mt::mirror

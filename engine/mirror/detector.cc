@@ -1564,6 +1564,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     outcome = WindowOutcome::kTip;
     st.detections.push_back(d);
   }
+  st.tip_candidates = st.detections;
   std::vector<Detection> kept = OnePerFingertip(std::move(st.detections), st.rois, st.roi_fill, options_);
   if (geometry) DropReflectionEnds(kept, *geometry, options_);
   st.detections = std::move(kept);

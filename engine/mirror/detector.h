@@ -120,6 +120,7 @@ struct DetectorStages {
   std::vector<WindowOutcome> roi_outcome;  // per window
   std::vector<cv::Point2d> roi_bottom;   // per window: the area's lowest point (-1, -1: none)
   std::vector<EdgeLine> high_lines;      // full-resolution coordinates
+  std::vector<Detection> tip_candidates; // every window's tip, before one per fingertip and reflection ends
   std::vector<Detection> detections;
   std::array<double, static_cast<int>(Stage::kCount)> stage_ms{};
   double total_ms = 0;

@@ -26,6 +26,8 @@ MirrorPipeline::MirrorPipeline(const Calibration& cal, std::vector<std::string> 
 
 MirrorPipeline::~MirrorPipeline() = default;
 
+const mirror::DetectorStages& MirrorPipeline::stages(size_t c) const { return detectors_.at(c)->stages(); }
+
 const MirrorFrameResult& MirrorPipeline::Process(const FrameSet& set) {
   const auto t0 = Clock::now();
   MirrorFrameResult& r = result_;

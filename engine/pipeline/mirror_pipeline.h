@@ -45,6 +45,10 @@ class MirrorPipeline {
   // The 3D stages alone, on detections from elsewhere (per camera).
   const MirrorFrameResult& ProcessDetections(int frame, double time_s, std::vector<std::vector<mirror::Detection>> detections);
   const std::vector<std::string>& cameras() const { return cameras_; }
+  // Camera c's detector stages of the last Process (valid until the next;
+  // stale for a camera whose frame failed, see camera_errors, and after
+  // ProcessDetections).
+  const mirror::DetectorStages& stages(size_t c) const;
 
  private:
   // set: the frames the detections came from (their pixels are evidence too); nullptr: none.

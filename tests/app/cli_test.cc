@@ -440,6 +440,38 @@ TEST(CliEval, TheWholeTrackerOnThreeHandsHoldsItsMeasuredLevel) {
   ExpectEvalOfSimulated("s3", "--frames 90 --seed 6 --hands 3", "", {0.95, 0.88, 2.0, 0.98, 1});
 }
 
+TEST(CliEval, ScoresThe2dDetectorAndSaysWhereEachMissedTipWasLost) {
+  const auto dir = mt::testing::TempDir() / "s2d";
+  ASSERT_EQ(Exec("simulate --out " + dir.string() + " --frames 40 --seed 3 --hands 2").code, 0);
+  const CmdResult r = Exec("eval " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto d = nlohmann::json::parse(LastLine(r.out)).at("detections_2d");
+  const int tips = d.at("tips"), matched = d.at("matched"), detections = d.at("detections");
+  ASSERT_GT(tips, 100);
+  EXPECT_DOUBLE_EQ(d.at("recall").get<double>(), static_cast<double>(matched) / tips);
+  EXPECT_DOUBLE_EQ(d.at("precision").get<double>(), static_cast<double>(matched) / detections);
+  // Measured recall 0.75, precision 0.63, median 1.12 px on this session
+  // (round 28; short, so the background's first frames weigh): a floor under it.
+  EXPECT_GE(d.at("recall").get<double>(), 0.68);
+  EXPECT_GE(d.at("precision").get<double>(), 0.56);
+  EXPECT_LE(d.at("median_error_px").get<double>(), 1.5);
+  int per_camera = 0;
+  for (const auto& [name, c] : d.at("cameras").items()) per_camera += c.at("tips").get<int>();
+  EXPECT_EQ(per_camera, tips);
+  // Every missed tip is named once, by the stage it was lost at.
+  int missed = 0;
+  for (const auto& [stage, n] : d.at("missed_by_stage").items()) {
+    EXPECT_TRUE(stage == "no window" || stage == "dropped" || stage == "tip off target" || stage.rfind("window: ", 0) == 0)
+        << stage;
+    missed += n.get<int>();
+  }
+  EXPECT_EQ(missed, tips - matched);
+  // The ground truth's own 2D tips (--oracle-views) leave no detector to score.
+  const CmdResult o = Exec("eval " + dir.string() + " --oracle-views 0.5");
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_FALSE(nlohmann::json::parse(LastLine(o.out)).contains("detections_2d"));
+}
+
 TEST(CliEval, The3dStagesOnGroundTruthViewsOfTwoHands) {
   // The 2D detector is not good enough yet (README); with the ground truth's
   // 2D tips the 3D stages alone are measured through the real command. Two
