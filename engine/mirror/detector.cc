@@ -557,6 +557,24 @@ std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, cons
   return fill;
 }
 
+double EndChordCentre(const cv::Mat& area, int rows, int from_row) {
+  CV_Assert(area.type() == CV_8U);
+  int bottom = std::clamp(from_row, -1, area.rows - 1);
+  while (bottom >= 0 && cv::countNonZero(area.row(bottom)) == 0) --bottom;
+  if (bottom < 0) return -1;
+  std::vector<double> mids;
+  for (int y = bottom; y >= std::max(0, bottom - rows); --y) {
+    const uint8_t* m = area.ptr<uint8_t>(y);
+    int a = 0, b = area.cols - 1;
+    while (a < area.cols && !m[a]) ++a;
+    while (b >= 0 && !m[b]) --b;
+    if (a <= b) mids.push_back(0.5 * (a + b));
+  }
+  if (mids.empty()) return -1;
+  std::nth_element(mids.begin(), mids.begin() + static_cast<long>(mids.size() / 2), mids.end());
+  return mids[mids.size() / 2];
+}
+
 std::optional<double> AreaAxisSlope(const cv::Mat& area, double bottom_y, double width_px, double widths) {
   CV_Assert(area.type() == CV_8U);
   const int y1 = std::min(area.rows - 1, cvFloor(bottom_y - 0.5 * width_px));
@@ -1528,6 +1546,12 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     }
     outcome = WindowOutcome::kLowScore;
     cv::Point2d tip = fill->bottom;
+    // Its column: the middle of the rounded end's lowest rows (their chords).
+    if (options_.end_chord_widths > 0) {
+      const double cx = EndChordCentre(fill->mask, std::max(1, cvRound(options_.end_chord_widths * width_px)),
+                                       cvFloor(fill->bottom.y) - roi.y + 1);
+      if (cx >= 0) tip.x = cx + roi.x;
+    }
     // The rounded end is a circle of radius r = width / 2 about c; the
     // silhouette's lowest point is c + r down the image, the tip point
     // closest to the glass c + r cos(depression) along the mirror direction m

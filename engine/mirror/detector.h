@@ -203,6 +203,13 @@ double EdgeSupport(const cv::Mat& mask, cv::Point origin, const EdgeLine& edge, 
 // one side's, the scene's or another finger's: on seeds 7 and 62 their mean
 // slope was more than 30 deg off for 18% of the tips found (a lone edge's:
 // 23%), the area's midline for 12% (16%). None with too few rows.
+// The middle column of a rounded end: the median, over the area's lowest
+// row and the `rows` above it, of each row's middle between its leftmost and
+// rightmost pixel of the area (CV_8U, nonzero inside). The lowest row is the
+// first with a pixel at or above from_row (default: the last row). -1 when
+// there is none.
+double EndChordCentre(const cv::Mat& area, int rows, int from_row = 1 << 30);
+
 std::optional<double> AreaAxisSlope(const cv::Mat& area, double bottom_y, double width_px, double widths);
 
 // One detection per fingertip: windows overlap (and a single edge is tried

@@ -61,6 +61,7 @@ const DetectorOptionInfo kTable[] = {
     {"min_finger_width_mm", "mm", "Narrowest finger between its two edges", &O::min_finger_width_mm, 1, 100},
     {"max_finger_width_mm", "mm", "Widest finger between its two edges", &O::max_finger_width_mm, 1, 100},
     {"min_score", "0..1", "Detections below this confidence are dropped", &O::min_score, 0, 1},
+    {"end_chord_widths", "widths", "The tip's column is the median middle (between the leftmost and the rightmost pixel) of the area's rows from its lowest up this many finger widths: a rounded end's rows are chords of a circle, centred on its column, where the lowest row alone is a few pixels that a bump or a gap in the outline pulls aside (0: the lowest row's mean column)", &O::end_chord_widths, 0, 2},
     {"tip_in_area_drops", "0/1", "1: a tip that lies inside the area of a lower tip is dropped: it is that finger's own area stopped higher up, at an edge across it that the lower one's area grew past", &O::tip_in_area_drops, 0, 1},
     {"reflection_end_min_widths", "widths", "A fingertip's reflection runs down from it, mirrored about the glass, and its far end is round too: a tip at least this many of a higher tip's widths down that tip's reflection (its finger's direction mirrored about the mirror direction), and scored lower than it, is dropped (0: off)", &O::reflection_end_min_widths, 0, 20},
     {"reflection_end_max_widths", "widths", "... and at most this many", &O::reflection_end_max_widths, 0, 50},

@@ -65,8 +65,11 @@ TEST(CameraDetector, DISABLED_FindsSimulatedFingertips) {
 }
 
 // What the pipeline does reach today, as a floor that catches a regression:
-// on the default simulated session recall 0.938, precision 0.726, median
-// 0.95 px (round 26, with R - G's own background: on new sessions recall 3-4
+// on the default simulated session recall 0.926, precision 0.717, median
+// 0.79 px (round 28, the tip's column the middle of the rounded end's lowest
+// rows: on 24 other sessions 2D recall and precision rose 0.9 and 0.8 points,
+// and the median error fell; here 5 of 419 tips are lost; round 26: 0.938,
+// 0.726, 0.95 px, with R - G's own background: on new sessions recall 3-4
 // points up and precision 2-4 down; on this one more false tips, and a few
 // of its tips lost to colour edges; round 24: 0.964,
 // 0.768, 0.99 px, with the background learning slowly where the frame is
@@ -93,9 +96,9 @@ TEST(CameraDetector, HoldsItsMeasuredAccuracyOnTheDefaultSession) {
   sim::WriteMirrorSession(session, sim::MirrorSessionOptions{});
   DetectionScore s = RunSession(session, false);
   std::printf("recall %.3f precision %.3f median %.2f px\n", s.Recall(), s.Precision(), s.MedianErrorPx());
-  EXPECT_GE(s.Recall(), 0.93);
-  EXPECT_GE(s.Precision(), 0.72);
-  EXPECT_LE(s.MedianErrorPx(), 1.05);
+  EXPECT_GE(s.Recall(), 0.92);
+  EXPECT_GE(s.Precision(), 0.71);
+  EXPECT_LE(s.MedianErrorPx(), 0.9);
 }
 
 // Three hands (seed 7, 90 frames): fingers seen by one edge, or by edges

@@ -298,6 +298,20 @@ TEST(FillFinger, TheAreaEndsWhereItsRowsTurnFromTheFingersChromaticity) {
 // beside the edge), does not.
 // The finger's image direction from its area: the midline of its rows above
 // the rounded end (whose last rows, the cap, lean however the end is lit).
+TEST(EndChordCentre, TheRoundedEndsColumnNotALowBumpBesideIt) {
+  // A finger's rounded end (a disc about column 30) with a bump of three
+  // pixels hanging one row below it at columns 36-38: the lowest row's mean
+  // column is the bump's (37); the middle of the end's lowest rows is the disc's.
+  cv::Mat area(60, 60, CV_8U, cv::Scalar(0));
+  cv::rectangle(area, cv::Point(20, 0), cv::Point(40, 30), cv::Scalar(255), cv::FILLED);
+  cv::circle(area, cv::Point(30, 30), 10, cv::Scalar(255), cv::FILLED);
+  cv::line(area, cv::Point(36, 41), cv::Point(38, 41), cv::Scalar(255));
+  EXPECT_DOUBLE_EQ(EndChordCentre(area, 0), 37.0) << "the lowest row alone";
+  EXPECT_NEAR(EndChordCentre(area, 2), 30.0, 0.5);
+  EXPECT_NEAR(EndChordCentre(area, 2, 35), 30.0, 0.5) << "lowest row at or above row 35: the disc's";
+  EXPECT_EQ(EndChordCentre(cv::Mat(10, 10, CV_8U, cv::Scalar(0)), 2), -1.0) << "no area";
+}
+
 TEST(AreaAxisSlope, TheMidlineOfTheAreasRowsAboveItsEnd) {
   cv::Mat area(120, 100, CV_8U, cv::Scalar(0));
   // A finger 16 px wide leaning x = 0.4 y + 10 down to row 90 ...
