@@ -65,7 +65,7 @@ Miss WhyMissed(const DetectorStages& st, const cv::Point2d& p, double match_px, 
   const size_t n = std::min({st.rois.size(), st.roi_outcome.size(), st.roi_bottom.size()});
   for (size_t i = 0; i < n; ++i) {
     // The window, and the few pixels around it its tip may be moved by (the
-    // tip is placed on the finger's rounded end, from the area's lowest row).
+    // tip is placed round the finger's rounded end from the area's lowest rows).
     const cv::Rect r(st.rois[i].x - 3, st.rois[i].y - 3, st.rois[i].width + 6, st.rois[i].height + 6);
     if (!r.contains(cv::Point(cvRound(p.x), cvRound(p.y)))) continue;
     const WindowOutcome o = st.roi_outcome[i];
