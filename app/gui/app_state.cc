@@ -204,14 +204,18 @@ void AppState::SetTrackingOptions(const stereo::CorrespondenceOptions& c, const 
   track_trails_.clear();
 }
 
-mirror::DetectionScore AppState::FrameScore() const {
+mirror::DetectionScore AppState::FrameScore(std::map<std::string, int>* missed) const {
   mirror::DetectionScore total;
+  if (missed) missed->clear();
   for (size_t c = 0; c < stages_.size() && c < marks_.size(); ++c) {
     std::vector<cv::Point2d> found, truth;
     for (const auto& d : stages_[c].detections) found.push_back(d.tip_px);
     for (const auto& m : marks_[c])
       if (!m.hidden) truth.push_back({m.u, m.v});
-    total.Add(mirror::ScoreDetections(found, truth));
+    std::vector<int> unmatched;
+    total.Add(mirror::ScoreDetections(found, truth, 6.0, &unmatched));
+    if (missed)
+      for (int k : unmatched) ++(*missed)[mirror::WhyMissed(stages_[c], truth[static_cast<size_t>(k)]).Name()];
   }
   return total;
 }

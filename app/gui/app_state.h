@@ -3,6 +3,7 @@
 // textures, and view settings. The engine does the work; this holds copies
 // of its results.
 
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -107,8 +108,10 @@ class AppState {
   const track::TrackerOptions& tracker_options() const { return tracker_options_; }
   void SetTrackingOptions(const stereo::CorrespondenceOptions& c, const track::TrackerOptions& t);
   StageOverlays overlays;
-  // Detections against the ground truth marks of this frame (6 px).
-  mirror::DetectionScore FrameScore() const;
+  // Detections against the ground truth marks of this frame (6 px); missed
+  // (optional): each missed tip counted by the stage that lost it
+  // (mirror::WhyMissed's names), over all cameras.
+  mirror::DetectionScore FrameScore(std::map<std::string, int>* missed = nullptr) const;
   bool has_groundtruth() const { return sim_ != nullptr || (session_ && !session_->groundtruth_views.empty()); }
 
   // The calibration workflow (created on first use), for the placement of

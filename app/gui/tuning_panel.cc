@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <span>
+#include <map>
 #include <string>
 #include <iterator>
 #include <utility>
@@ -37,9 +38,17 @@ bool Sliders(Options& opts, std::span<const OptionInfo<Options>> table, const st
 void DrawTuningPanel(AppState& app, ImVec2 pos, ImVec2 size) {
   BeginFixedPanel("Tuning", pos, size);
   if (app.has_groundtruth()) {
-    const mirror::DetectionScore s = app.FrameScore();
+    std::map<std::string, int> missed;
+    const mirror::DetectionScore s = app.FrameScore(&missed);
     ImGui::Text("this frame: recall %.2f  precision %.2f  (%d of %d tips, %d detections)", s.Recall(), s.Precision(), s.matched,
                 s.truths, s.detections);
+    // Where the missed tips were lost (the "areas" overlay shows each window's outcome).
+    if (!missed.empty()) {
+      std::string lost = "missed:";
+      for (const auto& [stage, n] : missed) lost += " " + stage + " " + std::to_string(n) + ",";
+      lost.pop_back();
+      ImGui::TextDisabled("%s", lost.c_str());
+    }
   }
   // Overlays of every stage.
   StageOverlays& o = app.overlays;

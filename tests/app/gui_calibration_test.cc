@@ -265,6 +265,24 @@ TEST(GuiTuning, MovingASliderChangesTheDetectionsOnThePausedFrame) {
   EXPECT_LT(count(), before);        // fewer edges at a higher threshold
 }
 
+TEST(GuiTuning, TheFramesScoreSaysWhereEachMissedTipWasLost) {
+  Gui gui;  // the GL context the panes' textures need
+  AppState app(Offscreen());
+  int truths = 0, missed_total = 0;
+  for (int f = 40; f < 60; ++f) {
+    app.Seek(f);
+    std::map<std::string, int> missed;
+    const mirror::DetectionScore s = app.FrameScore(&missed);
+    truths += s.truths;
+    int n = 0;
+    for (const auto& [stage, k] : missed) n += k;
+    EXPECT_EQ(n, s.truths - s.matched) << "frame " << f;
+    missed_total += n;
+  }
+  ASSERT_GT(truths, 0);
+  EXPECT_GT(missed_total, 0) << "some tips are missed on these frames (a test that could not see a miss would pass anyway)";
+}
+
 TEST(GuiTuning, TheTrackersTouchThresholdIsATuningOption) {
   Gui gui;  // the GL context the panes' textures need
   AppState app(Offscreen());
