@@ -136,13 +136,10 @@ TrackRun Run(const TrackArgs& a, bool want_score) {
       r.score_2d.resize(s.info.cameras.size());
       for (size_t c = 0; c < s.info.cameras.size() && c < res->detections.size(); ++c) {
         if (!res->camera_errors[c].empty()) continue;  // no image: nothing to score
-        std::vector<cv::Point2d> truth, found;
+        std::vector<cv::Point2d> truth;
         for (const GroundTruthViewRow* v : views_by_frame[f])
           if (!v->hidden && v->camera == s.info.cameras[c]) truth.emplace_back(v->u, v->v);
-        for (const auto& d : res->detections[c]) found.push_back(d.tip_px);
-        std::vector<int> missed;
-        r.score_2d[c].Add(mirror::ScoreDetections(found, truth, 6.0, &missed));
-        for (int k : missed) ++r.missed_2d[mirror::WhyMissed(pipe.stages(c), truth[static_cast<size_t>(k)]).Name()];
+        r.score_2d[c].Add(mirror::ScoreFrame(pipe.stages(c), truth, &r.missed_2d));
       }
     }
   }

@@ -208,14 +208,10 @@ mirror::DetectionScore AppState::FrameScore(std::map<std::string, int>* missed) 
   mirror::DetectionScore total;
   if (missed) missed->clear();
   for (size_t c = 0; c < stages_.size() && c < marks_.size(); ++c) {
-    std::vector<cv::Point2d> found, truth;
-    for (const auto& d : stages_[c].detections) found.push_back(d.tip_px);
+    std::vector<cv::Point2d> truth;
     for (const auto& m : marks_[c])
       if (!m.hidden) truth.push_back({m.u, m.v});
-    std::vector<int> unmatched;
-    total.Add(mirror::ScoreDetections(found, truth, 6.0, &unmatched));
-    if (missed)
-      for (int k : unmatched) ++(*missed)[mirror::WhyMissed(stages_[c], truth[static_cast<size_t>(k)]).Name()];
+    total.Add(mirror::ScoreFrame(stages_[c], truth, missed));
   }
   return total;
 }

@@ -80,4 +80,15 @@ Miss WhyMissed(const DetectorStages& st, const cv::Point2d& p, double match_px, 
   return {MissCause::kWindow, static_cast<WindowOutcome>(furthest)};
 }
 
+DetectionScore ScoreFrame(const DetectorStages& stages, const std::vector<cv::Point2d>& truth,
+                          std::map<std::string, int>* missed, double match_px) {
+  std::vector<cv::Point2d> found;
+  for (const Detection& d : stages.detections) found.push_back(d.tip_px);
+  std::vector<int> unmatched;
+  const DetectionScore s = ScoreDetections(found, truth, match_px, &unmatched);
+  if (missed)
+    for (int k : unmatched) ++(*missed)[WhyMissed(stages, truth[static_cast<size_t>(k)], match_px).Name()];
+  return s;
+}
+
 }  // namespace mt::mirror

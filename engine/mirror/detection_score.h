@@ -5,6 +5,7 @@
 // nearest first, within match_px. WhyMissed says where in the detector's
 // stages a tip it did not find was lost.
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -49,5 +50,11 @@ struct Miss {
 };
 Miss WhyMissed(const DetectorStages& stages, const cv::Point2d& truth_px, double match_px = 6.0,
                double off_target_px = 15.0);
+
+// One camera's frame: its detector's detections (stages.detections) against
+// the tips it sees, and (missed, optional) each tip no detection matched
+// added to the count of its WhyMissed name.
+DetectionScore ScoreFrame(const DetectorStages& stages, const std::vector<cv::Point2d>& truth_px,
+                          std::map<std::string, int>* missed = nullptr, double match_px = 6.0);
 
 }  // namespace mt::mirror
