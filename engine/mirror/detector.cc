@@ -9,6 +9,10 @@
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
 namespace mt::mirror {
 
 namespace {
@@ -63,14 +67,19 @@ void VerticalEdges(const cv::Mat& gx, const cv::Mat& mask, double threshold, cv:
   const int w = gx.cols;
   // g < threshold for an integer g is g < ceil(threshold): compared in integers.
   const int at_least = static_cast<int>(std::clamp(std::ceil(threshold), -1.0, 65536.0));
+  // Without branches (the compiler vectorises it): 1 where the pixel is
+  // strong enough, inside the mask, not below its left neighbour and above
+  // its right one.
   for (int y = 0; y < gx.rows; ++y) {
     const int16_t* g = strength.ptr<int16_t>(y);
-    const uint8_t* m = mask.empty() ? nullptr : mask.ptr<uint8_t>(y);
     int8_t* out = sign.ptr<int8_t>(y);
-    for (int x = 1; x + 1 < w; ++x) {
-      if (g[x] < at_least || (m && !m[x])) continue;
-      if (g[x] < g[x - 1] || g[x] <= g[x + 1]) continue;
-      out[x] = 1;
+    if (mask.empty()) {
+      for (int x = 1; x + 1 < w; ++x)
+        out[x] = static_cast<int8_t>((g[x] >= at_least) & (g[x] >= g[x - 1]) & (g[x] > g[x + 1]));
+    } else {
+      const uint8_t* m = mask.ptr<uint8_t>(y);
+      for (int x = 1; x + 1 < w; ++x)
+        out[x] = static_cast<int8_t>((g[x] >= at_least) & (m[x] != 0) & (g[x] >= g[x - 1]) & (g[x] > g[x + 1]));
     }
   }
 }
@@ -422,7 +431,8 @@ bool CutAtColourChange(const cv::Mat& window, cv::Mat& mask, const cv::Rect& roi
     const uint8_t* m = inside.ptr<uint8_t>(y);
     const cv::Vec3b* w = window.ptr<cv::Vec3b>(y);
     int n = 0, s0 = 0, s1 = 0, s2 = 0;  // whole numbers: the same sums as in double, added faster
-    for (int x = box.x; x < box.x + box.width; ++x)
+    const int x0 = box.x, x1 = box.x + box.width;
+    for (int x = x0; x < x1; ++x)
       if (m[x] == 255) s0 += w[x][0], s1 += w[x][1], s2 += w[x][2], ++n;
     sum += cv::Scalar(s0, s1, s2);
     return n;
@@ -643,15 +653,78 @@ std::vector<Detection> OnePerFingertip(std::vector<Detection> detections, const 
   return kept;
 }
 
+#if defined(__x86_64__) || defined(__i386__)
+namespace {
+
+// SkinMask's 16 pixels at a time with AVX2 (eight floats a step) and SSSE3's
+// byte shuffles, which the baseline's universal intrinsics lack (their
+// three-channel load is a long chain of unpacks there): the same float
+// arithmetic as IsSkinColour<float>, so the same mask bit for bit. Returns
+// how many pixels of the row it did.
+__attribute__((target("avx2"))) int SkinRowAvx2(const uint8_t* p, uint8_t* m, int cols, float min_r, float max_r,
+                                                float min_g, float max_g) {
+  // Where each channel's bytes lie in three 16-byte loads (-1: none).
+  const __m128i b0 = _mm_setr_epi8(0, 3, 6, 9, 12, 15, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1);
+  const __m128i b1 = _mm_setr_epi8(-1, -1, -1, -1, -1, -1, 2, 5, 8, 11, 14, -1, -1, -1, -1, -1);
+  const __m128i b2 = _mm_setr_epi8(-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 1, 4, 7, 10, 13);
+  const __m128i g0 = _mm_setr_epi8(1, 4, 7, 10, 13, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1);
+  const __m128i g1 = _mm_setr_epi8(-1, -1, -1, -1, -1, 0, 3, 6, 9, 12, 15, -1, -1, -1, -1, -1);
+  const __m128i g2 = _mm_setr_epi8(-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 2, 5, 8, 11, 14);
+  const __m128i r0 = _mm_setr_epi8(2, 5, 8, 11, 14, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1);
+  const __m128i r1 = _mm_setr_epi8(-1, -1, -1, -1, -1, 1, 4, 7, 10, 13, -1, -1, -1, -1, -1, -1);
+  const __m128i r2 = _mm_setr_epi8(-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, 0, 3, 6, 9, 12, 15);
+  const __m256 v_min_r = _mm256_set1_ps(min_r), v_max_r = _mm256_set1_ps(max_r);
+  const __m256 v_min_g = _mm256_set1_ps(min_g), v_max_g = _mm256_set1_ps(max_g);
+  const __m256 zero = _mm256_setzero_ps();
+  int x = 0;
+  for (; x + 16 <= cols; x += 16) {
+    const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 3 * x));
+    const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 3 * x + 16));
+    const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 3 * x + 32));
+    const __m128i bb = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(a, b0), _mm_shuffle_epi8(b, b1)), _mm_shuffle_epi8(c, b2));
+    const __m128i gg = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(a, g0), _mm_shuffle_epi8(b, g1)), _mm_shuffle_epi8(c, g2));
+    const __m128i rr = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(a, r0), _mm_shuffle_epi8(b, r1)), _mm_shuffle_epi8(c, r2));
+    __m256i ok[2];
+    for (int h = 0; h < 2; ++h) {
+      const __m128i bh = h ? _mm_srli_si128(bb, 8) : bb, gh = h ? _mm_srli_si128(gg, 8) : gg;
+      const __m128i rh = h ? _mm_srli_si128(rr, 8) : rr;
+      const __m256 bf = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(bh));
+      const __m256 gf = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(gh));
+      const __m256 rf = _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(rh));
+      const __m256 sum = _mm256_add_ps(_mm256_add_ps(bf, gf), rf);
+      __m256 t = _mm256_cmp_ps(sum, zero, _CMP_GT_OQ);
+      t = _mm256_and_ps(t, _mm256_cmp_ps(rf, _mm256_mul_ps(v_min_r, sum), _CMP_GE_OQ));
+      t = _mm256_and_ps(t, _mm256_cmp_ps(rf, _mm256_mul_ps(v_max_r, sum), _CMP_LE_OQ));
+      t = _mm256_and_ps(t, _mm256_cmp_ps(gf, _mm256_mul_ps(v_min_g, sum), _CMP_GE_OQ));
+      t = _mm256_and_ps(t, _mm256_cmp_ps(gf, _mm256_mul_ps(v_max_g, sum), _CMP_LE_OQ));
+      ok[h] = _mm256_castps_si256(t);
+    }
+    // -1/0 in 32 bits to 8, in pixel order (the 256-bit pack works per 128-bit lane).
+    const __m256i words = _mm256_permute4x64_epi64(_mm256_packs_epi32(ok[0], ok[1]), 0xD8);
+    const __m128i bytes = _mm_packs_epi16(_mm256_castsi256_si128(words), _mm256_extracti128_si256(words, 1));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(m + x), bytes);
+  }
+  return x;
+}
+
+}  // namespace
+#endif
+
 void SkinMask(const cv::Mat& bgr, const DetectorOptions& o, cv::Mat& out) {
   CV_Assert(bgr.type() == CV_8UC3);
   out.create(bgr.size(), CV_8U);
   const float min_r = static_cast<float>(o.min_skin_r), max_r = static_cast<float>(o.max_skin_r);
   const float min_g = static_cast<float>(o.min_skin_g), max_g = static_cast<float>(o.max_skin_g);
+#if defined(__x86_64__) || defined(__i386__)
+  const bool avx2 = CpuHasAvx2();
+#endif
   for (int y = 0; y < bgr.rows; ++y) {
     const uint8_t* p = bgr.ptr<uint8_t>(y);
     uint8_t* m = out.ptr<uint8_t>(y);
     int x = 0;
+#if defined(__x86_64__) || defined(__i386__)
+    if (avx2) x = SkinRowAvx2(p, m, bgr.cols, min_r, max_r, min_g, max_g);
+#endif
 #if CV_SIMD128
     // 16 pixels at a time, in the same float arithmetic as IsSkinColour<float>
     // (sums of 8-bit values are exact; products and comparisons are IEEE's),
@@ -973,13 +1046,16 @@ void CameraDetector::Interest(State& state, const cv::Mat& image) {
   if (chroma) buffers_.low_rg_change.create(grey.size(), CV_32F);
   st.change.create(grey.size(), CV_32F);
   cv::Mat interest(grey.size(), CV_8U);
+  // The width in a local: the stores below could alias a Mat's members, and
+  // with the bound reloaded every pixel the loops are not vectorised.
+  const int cols = grey.cols;
   for (int y = 0; y < grey.rows; ++y) {
     const uint8_t* g = grey.ptr<uint8_t>(y);
     const uint8_t* pr = state.previous.ptr<uint8_t>(y);
     const float* bg = state.background.ptr<float>(y);
     float* ch = st.change.ptr<float>(y);
     uint8_t* in = interest.ptr<uint8_t>(y);
-    for (int x = 0; x < grey.cols; ++x) {
+    for (int x = 0; x < cols; ++x) {
       const float gf = g[x];
       const float d_bg = std::abs(gf - bg[x] * g_bg), d_prev = std::abs(gf - static_cast<float>(pr[x]) * g_prev);
       ch[x] = d_bg;
@@ -989,9 +1065,9 @@ void CameraDetector::Interest(State& state, const cv::Mat& image) {
     const float* rg = buffers_.low_rg.ptr<float>(y);
     const float* brg = state.background_rg.ptr<float>(y);
     float* crg = buffers_.low_rg_change.ptr<float>(y);
-    for (int x = 0; x < grey.cols; ++x) {
+    for (int x = 0; x < cols; ++x) {
       crg[x] = std::abs(rg[x] - brg[x] * g_bg);
-      if (crg[x] > t_chroma) in[x] = 255;
+      in[x] |= crg[x] > t_chroma ? 255 : 0;  // in[x] is 0 or 255: no branch
     }
   }
   // Keep where a finger was found last frame: a finger resting on the glass
@@ -1023,14 +1099,14 @@ void CameraDetector::Interest(State& state, const cv::Mat& image) {
     const uint8_t* in = st.interest.ptr<uint8_t>(y);
     const uint8_t* skin = slow_skin ? buffers_.low_skin.ptr<uint8_t>(y) : in;
     float* bg = state.background.ptr<float>(y);
-    for (int x = 0; x < grey.cols; ++x) {
+    for (int x = 0; x < cols; ++x) {
       const float delta = static_cast<float>(g[x]) - bg[x];
       bg[x] = bg[x] + delta * ((in[x] | skin[x]) ? rate_interest : rate);
     }
     if (!chroma) continue;
     const float* rg = buffers_.low_rg.ptr<float>(y);
     float* brg = state.background_rg.ptr<float>(y);
-    for (int x = 0; x < grey.cols; ++x) brg[x] = brg[x] + (rg[x] - brg[x]) * ((in[x] | skin[x]) ? rate_interest : rate);
+    for (int x = 0; x < cols; ++x) brg[x] = brg[x] + (rg[x] - brg[x]) * ((in[x] | skin[x]) ? rate_interest : rate);
   }
   grey.copyTo(state.previous);
 }
@@ -1047,12 +1123,13 @@ void CameraDetector::LowResLines() {
   if (!buffers_.low_rg_change.empty()) {
     cv::Sobel(buffers_.low_rg, buffers_.low_rg_dx, CV_32F, 1, 0, 3);
     const float min_change = static_cast<float>(options_.chroma_change_min);
+    const int w = gx.cols;
     for (int y = 0; y < gx.rows; ++y) {
       const float* ch = buffers_.low_rg_change.ptr<float>(y);
       const float* d = buffers_.low_rg_dx.ptr<float>(y);
       int16_t* g = gx.ptr<int16_t>(y);
-      for (int x = 0; x < gx.cols; ++x) {
-        const float most = std::max({ch[x], x > 0 ? ch[x - 1] : 0.0f, x + 1 < gx.cols ? ch[x + 1] : 0.0f});
+      for (int x = 0; x < w; ++x) {
+        const float most = std::max({ch[x], x > 0 ? ch[x - 1] : 0.0f, x + 1 < w ? ch[x + 1] : 0.0f});
         if (most >= min_change && std::abs(d[x]) > std::abs(static_cast<float>(g[x])))
           g[x] = cv::saturate_cast<int16_t>(d[x]);
       }

@@ -1,13 +1,42 @@
 #include "engine/mirror/fast_image.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <type_traits>
 
 #include <opencv2/core/hal/intrin.hpp>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
 namespace mt::mirror {
+
+namespace {
+std::atomic<bool> g_extensions{true};
+}  // namespace
+
+void UseCpuExtensions(bool on) { g_extensions.store(on, std::memory_order_relaxed); }
+
+bool CpuHasSsse3() {
+#if defined(__x86_64__) || defined(__i386__)
+  static const bool has = __builtin_cpu_supports("ssse3");
+  return has && g_extensions.load(std::memory_order_relaxed);
+#else
+  return false;
+#endif
+}
+
+bool CpuHasAvx2() {
+#if defined(__x86_64__) || defined(__i386__)
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has && g_extensions.load(std::memory_order_relaxed);
+#else
+  return false;
+#endif
+}
 
 void AreaDownscale4(const cv::Mat& grey, cv::Mat& out) {
   CV_Assert(grey.type() == CV_8U);
@@ -31,10 +60,86 @@ void AreaDownscale4(const cv::Mat& grey, cv::Mat& out) {
   }
 }
 
+#if defined(__x86_64__) || defined(__i386__)
+namespace {
+
+// R - G summed over blocks of an even factor, with SSSE3's pmaddubsw: the
+// bytes of a BGR row weighted (0, -1, +1) per channel and added in pairs
+// give, per byte pair, its share of R - G. A block's 3 x factor bytes hold
+// a whole number of pairs, so a block's sum is the sum of its pairs'
+// (integers: exact).
+__attribute__((target("ssse3"))) void BlockRedMinusGreenSsse3(const cv::Mat& bgr, int factor, cv::Mat& out,
+                                                              std::vector<int16_t>& pair_sums) {
+  const int cols = out.cols, rows = out.rows, bytes = 3 * cols * factor, pairs = bytes / 2;
+  const int per_block = 3 * factor / 2;
+  pair_sums.resize(static_cast<size_t>(pairs));
+  int16_t* sums = pair_sums.data();
+  // The weight of byte j is that of channel j % 3; a vector at byte 16 k
+  // starts at channel (16 k) % 3 = k % 3.
+  auto weights = [](int first_channel) {
+    alignas(16) int8_t w[16];
+    for (int j = 0; j < 16; ++j) {
+      const int c = (first_channel + j) % 3;
+      w[j] = static_cast<int8_t>(c == 0 ? 0 : c == 1 ? -1 : 1);
+    }
+    return _mm_load_si128(reinterpret_cast<const __m128i*>(w));
+  };
+  const __m128i w0 = weights(0), w1 = weights(1), w2 = weights(2);
+  const int vec_bytes = bytes / 48 * 48;
+  const float scale = 1.0f / static_cast<float>(factor * factor);
+  for (int y = 0; y < rows; ++y) {
+    for (int k = 0; k < factor; ++k) {
+      const uint8_t* p = bgr.ptr<uint8_t>(y * factor + k);
+      int j = 0;
+      for (; j < vec_bytes; j += 48) {
+        __m128i s0 = _mm_maddubs_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + j)), w0);
+        __m128i s1 = _mm_maddubs_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + j + 16)), w1);
+        __m128i s2 = _mm_maddubs_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + j + 32)), w2);
+        __m128i* d = reinterpret_cast<__m128i*>(sums + j / 2);
+        if (k > 0) {
+          s0 = _mm_add_epi16(s0, _mm_loadu_si128(d));
+          s1 = _mm_add_epi16(s1, _mm_loadu_si128(d + 1));
+          s2 = _mm_add_epi16(s2, _mm_loadu_si128(d + 2));
+        }
+        _mm_storeu_si128(d, s0);
+        _mm_storeu_si128(d + 1, s1);
+        _mm_storeu_si128(d + 2, s2);
+      }
+      for (; j < bytes; j += 2) {
+        auto wt = [](int b) { return b % 3 == 0 ? 0 : b % 3 == 1 ? -1 : 1; };
+        const int v = wt(j) * p[j] + wt(j + 1) * p[j + 1];
+        sums[j / 2] = static_cast<int16_t>(k > 0 ? sums[j / 2] + v : v);
+      }
+    }
+    float* o = out.ptr<float>(y);
+    if (per_block == 6) {  // factor 4, the detector's: unrolled
+      for (int x = 0; x < cols; ++x) {
+        const int16_t* q = sums + 6 * x;
+        o[x] = static_cast<float>(q[0] + q[1] + q[2] + q[3] + q[4] + q[5]) * scale;
+      }
+      continue;
+    }
+    for (int x = 0; x < cols; ++x) {
+      int total = 0;
+      for (int i = 0; i < per_block; ++i) total += sums[x * per_block + i];
+      o[x] = static_cast<float>(total) * scale;
+    }
+  }
+}
+
+}  // namespace
+#endif
+
 void BlockMeanRedMinusGreen(const cv::Mat& bgr, int factor, cv::Mat& out, std::vector<int16_t>& row_sums) {
   CV_Assert(bgr.type() == CV_8UC3 && factor >= 1 && factor <= 128);  // a column's sum over a block's rows fits 16 bits
   const int cols = bgr.cols / factor, rows = bgr.rows / factor, w = cols * factor;
   out.create(rows, cols, CV_32F);
+#if defined(__x86_64__) || defined(__i386__)
+  if (factor % 2 == 0 && CpuHasSsse3()) {
+    BlockRedMinusGreenSsse3(bgr, factor, out, row_sums);
+    return;
+  }
+#endif
   row_sums.resize(static_cast<size_t>(w));
   int16_t* sums = row_sums.data();
   const float scale = 1.0f / static_cast<float>(factor * factor);

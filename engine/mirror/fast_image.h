@@ -11,6 +11,14 @@
 
 namespace mt::mirror {
 
+// Kernels with a faster path for instructions beyond the x86-64 baseline
+// (SSSE3, AVX2) take it when the CPU has them, chosen at run time, and give
+// the same result bit for bit. Tests switch the faster paths off to check
+// the baseline ones too (process-wide; on by default).
+void UseCpuExtensions(bool on);
+bool CpuHasSsse3();  // and the faster paths are on
+bool CpuHasAvx2();
+
 // cv::resize(grey, out, grey.size() / 4, 0, 0, cv::INTER_AREA) of an 8-bit
 // grey image: the mean of each 4x4 block, rounded half to even as OpenCV's
 // cvRound does. Columns and rows past the last whole block are ignored.

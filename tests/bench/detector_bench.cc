@@ -109,16 +109,33 @@ void BM_AreaDownscale4(benchmark::State& state) {
     i = (i + 1) % Greys().size();
   }
 }
-// R - G at low resolution (chroma_background), each 4x4 block's mean.
+// R - G at low resolution (chroma_background), each 4x4 block's mean; with
+// the CPU's SSSE3 path (range(0) 1) and without (0).
 void BM_BlockMeanRedMinusGreen4(benchmark::State& state) {
   cv::Mat small;
   std::vector<int16_t> scratch;
   size_t i = 0;
+  mt::mirror::UseCpuExtensions(state.range(0) != 0);
   for (auto _ : state) {
     mt::mirror::BlockMeanRedMinusGreen(Preloaded().images[i], 4, small, scratch);
     benchmark::DoNotOptimize(small.data);
     i = (i + 1) % Preloaded().images.size();
   }
+  mt::mirror::UseCpuExtensions(true);
+}
+// The skin mask of a whole frame (the detector takes it over window groups),
+// with the CPU's AVX2 path (range(0) 1) and without (0).
+void BM_SkinMask(benchmark::State& state) {
+  cv::Mat skin;
+  const mt::mirror::DetectorOptions o;
+  size_t i = 0;
+  mt::mirror::UseCpuExtensions(state.range(0) != 0);
+  for (auto _ : state) {
+    mt::mirror::SkinMask(Preloaded().images[i], o, skin);
+    benchmark::DoNotOptimize(skin.data);
+    i = (i + 1) % Preloaded().images.size();
+  }
+  mt::mirror::UseCpuExtensions(true);
 }
 void BM_CvResizeArea(benchmark::State& state) {
   cv::Mat small;
@@ -193,7 +210,8 @@ BENCHMARK(BM_MultiresNoise5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvCannyHough)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AreaDownscale4)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CvResizeArea)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_BlockMeanRedMinusGreen4)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BlockMeanRedMinusGreen4)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SkinMask)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Sobel3x3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CvSobel)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Canny16)->Unit(benchmark::kMicrosecond);

@@ -208,15 +208,52 @@ TEST(FastImage, BlockMeanRedMinusGreenIsOpenCvsAreaResize) {
   const cv::Mat frame = sim::SimSource(sim::SimSourceOptions{}).Render(0).frames[0].image;
   std::vector<int16_t> scratch;
   const cv::Mat* images[] = {&noise, &frame};
-  for (const cv::Mat* image : images) {
-    for (int factor : {1, 2, 4}) {
-      cv::Mat ours;
-      BlockMeanRedMinusGreen(*image, factor, ours, scratch);
-      const cv::Mat ref = RedMinusGreenAreaResized(*image, factor);
-      ASSERT_EQ(ours.size(), cv::Size(image->cols / factor, image->rows / factor));
-      EXPECT_EQ(cv::norm(ours, ref, cv::NORM_INF), 0.0) << "factor " << factor << ", " << image->cols << " wide";
+  // With SSSE3 (when the CPU has it) and without: both paths.
+  for (bool extensions : {true, false}) {
+    UseCpuExtensions(extensions);
+    for (const cv::Mat* image : images) {
+      for (int factor : {1, 2, 3, 4}) {
+        cv::Mat ours;
+        BlockMeanRedMinusGreen(*image, factor, ours, scratch);
+        const cv::Mat ref = RedMinusGreenAreaResized(*image, factor);
+        ASSERT_EQ(ours.size(), cv::Size(image->cols / factor, image->rows / factor));
+        EXPECT_EQ(cv::norm(ours, ref, cv::NORM_INF), 0.0)
+            << "factor " << factor << ", " << image->cols << " wide, extensions " << extensions;
+      }
     }
   }
+  UseCpuExtensions(true);
+}
+
+// The faster paths for newer CPUs change nothing the detector finds: two
+// detectors, one with them and one without, side by side over 40 frames of
+// a camera with sensor noise 5 (its noisy windows take the median-filtered
+// path too), give the same detections, number for number.
+TEST(CameraDetector, FindsTheSameWithAndWithoutTheFasterKernels) {
+  sim::SimSourceOptions so;
+  so.render.noise_sigma_dn = 5;
+  sim::SimSource src(so);
+  const auto rig = src.rig();
+  const int cam = 1;
+  CameraDetector fast(DetectorOptions{}, MirrorGeometry(rig.cameras[cam], rig.display), 4);
+  CameraDetector baseline(DetectorOptions{}, MirrorGeometry(rig.cameras[cam], rig.display), 4);
+  int detections = 0;
+  for (int f = 0; f < 40; ++f) {
+    const cv::Mat image = src.Render(f).frames[cam].image;
+    UseCpuExtensions(true);
+    const std::vector<Detection> a = fast.Process(image).detections;
+    UseCpuExtensions(false);
+    const std::vector<Detection> b = baseline.Process(image).detections;
+    UseCpuExtensions(true);
+    ASSERT_EQ(a.size(), b.size()) << "frame " << f;
+    for (size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].tip_px, b[k].tip_px) << "frame " << f;
+      EXPECT_EQ(a[k].yaw_deg, b[k].yaw_deg) << "frame " << f;
+      EXPECT_EQ(a[k].score, b[k].score) << "frame " << f;
+    }
+    detections += static_cast<int>(a.size());
+  }
+  EXPECT_GT(detections, 40);  // the frames have fingers in them
 }
 
 // The detector's interest areas and change image, computed in one pass, are

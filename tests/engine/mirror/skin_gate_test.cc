@@ -30,13 +30,19 @@ TEST(SkinGate, DefaultRangesKeepRealSkinAndRejectMostElse) {
     pixels.emplace_back(b, g, r);
     per_pixel.push_back(IsSkinColour<float>(b, g, r, o));
   }
-  // The tip finder's mask of a whole image (SkinMask) says the same of every pixel.
+  // The tip finder's mask of a whole image (SkinMask) says the same of every
+  // pixel, with AVX2 (when the CPU has it) and without.
   cv::Mat image(1, static_cast<int>(pixels.size()), CV_8UC3, pixels.data()), mask;
-  SkinMask(image, o, mask);
-  long differ = 0;
-  for (size_t i = 0; i < pixels.size(); ++i) differ += (mask.at<uint8_t>(0, static_cast<int>(i)) == 255) != bool(per_pixel[i]);
-  EXPECT_EQ(differ, 0);
-  EXPECT_EQ(cv::countNonZero(mask), static_cast<int>(std::count(per_pixel.begin(), per_pixel.end(), 1)));
+  for (bool extensions : {true, false}) {
+    UseCpuExtensions(extensions);
+    SkinMask(image, o, mask);
+    long differ = 0;
+    for (size_t i = 0; i < pixels.size(); ++i)
+      differ += (mask.at<uint8_t>(0, static_cast<int>(i)) == 255) != bool(per_pixel[i]);
+    EXPECT_EQ(differ, 0) << "extensions " << extensions;
+    EXPECT_EQ(cv::countNonZero(mask), static_cast<int>(std::count(per_pixel.begin(), per_pixel.end(), 1)));
+  }
+  UseCpuExtensions(true);
   ASSERT_EQ(skin, 50859);
   ASSERT_EQ(other, 194198);
   const double skin_rate = static_cast<double>(skin_kept) / skin, other_rate = static_cast<double>(other_kept) / other;
