@@ -257,9 +257,65 @@ inline cv::v_int32x4 LoadGradient(const int16_t* g, cv::v_int32x4) { return cv::
 // which is never a whole number for ax > 0 (tg22 is odd), they are ay <=
 // floor(t) and ay - 2 ax > floor(t), and floor(t) is the high half of the
 // 16-bit product (2 ax) tg22. (ax = ay = 0 has magnitude 0, never above low.)
+#if defined(__x86_64__) || defined(__i386__)
+// The 16-bit suppression sixteen pixels at a time with AVX2, the same
+// integer tests as SuppressRow's (below): returns how many pixels of the
+// row it did.
+__attribute__((target("avx2"))) inline __m256i Load16(const int16_t* a) {
+  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a));
+}
+__attribute__((target("avx2"))) inline __m256i Above16(__m256i a, __m256i b) { return _mm256_cmpgt_epi16(a, b); }
+// a >= b, as not (b > a)
+__attribute__((target("avx2"))) inline __m256i AtLeast16(__m256i a, __m256i b) {
+  return _mm256_andnot_si256(_mm256_cmpgt_epi16(b, a), _mm256_set1_epi16(-1));
+}
+
+__attribute__((target("avx2"))) int SuppressRow16Avx2(const int16_t* p, const int16_t* c, const int16_t* n,
+                                                      const int16_t* xr, const int16_t* yr, int w, int low, int high,
+                                                      int tg22, uint8_t* m, uint8_t**& stack) {
+  const __m256i v_low = _mm256_set1_epi16(static_cast<int16_t>(low));
+  const __m256i v_high = _mm256_set1_epi16(static_cast<int16_t>(high));
+  const __m256i v_tg22 = _mm256_set1_epi16(static_cast<int16_t>(tg22));
+  const __m256i zero = _mm256_setzero_si256();
+  int x = 0;
+  for (; x + 16 <= w; x += 16) {
+    const __m256i v = Load16(c + x);
+    const __m256i above_low = _mm256_cmpgt_epi16(v, v_low);
+    if (_mm256_testz_si256(above_low, above_low)) continue;
+    const __m256i xs = Load16(xr + x), ys = Load16(yr + x);
+    const __m256i ax = _mm256_abs_epi16(xs), ay = _mm256_abs_epi16(ys);
+    const __m256i ax2 = _mm256_add_epi16(ax, ax), t = _mm256_mulhi_epi16(ax2, v_tg22);
+    const __m256i horizontal = _mm256_cmpgt_epi16(_mm256_add_epi16(t, _mm256_set1_epi16(1)), ay);  // ay <= t
+    const __m256i vertical = _mm256_cmpgt_epi16(_mm256_sub_epi16(ay, ax2), t);
+    const __m256i opposite = _mm256_cmpgt_epi16(zero, _mm256_xor_si256(xs, ys));  // the diagonal runs up-right
+    const __m256i keep_h = _mm256_and_si256(Above16(v, Load16(c + x - 1)), AtLeast16(v, Load16(c + x + 1)));
+    const __m256i keep_v = _mm256_and_si256(Above16(v, Load16(p + x)), AtLeast16(v, Load16(n + x)));
+    const __m256i before = _mm256_blendv_epi8(Load16(p + x - 1), Load16(p + x + 1), opposite);
+    const __m256i after = _mm256_blendv_epi8(Load16(n + x + 1), Load16(n + x - 1), opposite);
+    const __m256i keep_d = _mm256_and_si256(Above16(v, before), Above16(v, after));
+    const __m256i kept = _mm256_and_si256(
+        above_low, _mm256_blendv_epi8(_mm256_blendv_epi8(keep_d, keep_v, vertical), keep_h, horizontal));
+    // Two mask bits per pixel: the low one of each pair says it.
+    unsigned bits = static_cast<unsigned>(_mm256_movemask_epi8(kept)) & 0x55555555u;
+    if (!bits) continue;
+    const unsigned strong = static_cast<unsigned>(_mm256_movemask_epi8(_mm256_cmpgt_epi16(v, v_high)));
+    for (; bits; bits &= bits - 1) {
+      const int b = __builtin_ctz(bits), k = b >> 1;
+      if ((strong >> b) & 1) {
+        m[x + k] = 2;
+        *stack++ = m + x + k;
+      } else {
+        m[x + k] = 0;
+      }
+    }
+  }
+  return x;
+}
+#endif
+
 template <class T>
 void SuppressRow(const T* p, const T* c, const T* n, const int16_t* xr, const int16_t* yr, int w, int low, int high,
-                 int tg22, uint8_t* m, uint8_t**& stack) {
+                 int tg22, uint8_t* m, uint8_t**& stack, bool avx2) {
   constexpr bool kNarrow = std::is_same_v<T, int16_t>;
   constexpr int kShift = 15;
   auto keep = [&](int x, bool strong) {
@@ -271,6 +327,13 @@ void SuppressRow(const T* p, const T* c, const T* n, const int16_t* xr, const in
     }
   };
   int x = 0;
+#if defined(__x86_64__) || defined(__i386__)
+  if constexpr (kNarrow) {
+    if (avx2) x = SuppressRow16Avx2(p, c, n, xr, yr, w, low, high, tg22, m, stack);
+  }
+#else
+  (void)avx2;
+#endif
 #if CV_SIMD128
   using V = std::conditional_t<kNarrow, cv::v_int16x8, cv::v_int32x4>;
   const V v_low = SetAll(static_cast<T>(low), V()), v_high = SetAll(static_cast<T>(high), V());
@@ -364,12 +427,14 @@ void Suppress(const cv::Mat& dx, const cv::Mat& dy, bool l2, int low, int high, 
   // tan(22.5 deg) in 15-bit fixed point: the gradient's direction is across
   // the row, along the column or one of the diagonals, decided in integers.
   const int tg22 = static_cast<int>(0.4142135623730950488016887242097 * (1 << 15) + 0.5);
+  const bool avx2 = CpuHasAvx2();
   magnitude_row(0, rows[1]);
   for (int y = 0; y < h; ++y) {
     magnitude_row(y + 1, rows[2]);
     uint8_t* m = map.data() + ms * (y + 1) + 1;
     std::memset(m - 1, 1, static_cast<size_t>(w + 2));
-    SuppressRow<T>(rows[0], rows[1], rows[2], dx.ptr<int16_t>(y), dy.ptr<int16_t>(y), w, low, high, tg22, m, stack);
+    SuppressRow<T>(rows[0], rows[1], rows[2], dx.ptr<int16_t>(y), dy.ptr<int16_t>(y), w, low, high, tg22, m, stack,
+                   avx2);
     T* t = rows[0];
     rows[0] = rows[1], rows[1] = rows[2], rows[2] = t;
   }

@@ -126,9 +126,15 @@ TEST(Canny16, IsOpenCvsCannyBitForBit) {
           cv::Canny(dx, dy, theirs, low, high, l2);
           EXPECT_EQ(Differing(ours, theirs), 0) << im.size() << " l2 " << l2 << " low " << low << " high " << high;
           EXPECT_GT(cv::countNonZero(theirs), 0);  // the test compares edges, not two empty maps
-          // The 16-bit suppression (L1 of an 8-bit image's Sobel gradients).
-          Canny16(dx, dy, narrow, low, high, l2, scratch, 4 * 255);
-          EXPECT_EQ(Differing(narrow, theirs), 0) << im.size() << " l2 " << l2 << " low " << low << " high " << high << " narrow";
+          // The 16-bit suppression (L1 of an 8-bit image's Sobel gradients),
+          // with AVX2 (when the CPU has it) and without.
+          for (bool extensions : {true, false}) {
+            UseCpuExtensions(extensions);
+            Canny16(dx, dy, narrow, low, high, l2, scratch, 4 * 255);
+            EXPECT_EQ(Differing(narrow, theirs), 0)
+                << im.size() << " l2 " << l2 << " low " << low << " high " << high << " narrow, extensions " << extensions;
+          }
+          UseCpuExtensions(true);
         }
       }
       if (!isolated_view) {  // Canny of the image itself: its own gradients, border replicated
@@ -160,9 +166,13 @@ TEST(Canny16, TheSixteenBitSuppressionIsOpenCvsOnAnyGradientsOfAnEightBitImage) 
     if (t >= 4) cv::GaussianBlur(dx, dx, cv::Size(5, 5), 1.5), cv::GaussianBlur(dy, dy, cv::Size(5, 5), 1.5);
     for (auto [low, high] : {std::pair{20.0, 80.0}, std::pair{300.0, 900.0}, std::pair{0.0, 1500.0}}) {
       cv::Mat ours, theirs;
-      Canny16(dx, dy, ours, low, high, false, scratch, 1020);
       cv::Canny(dx, dy, theirs, low, high, false);
-      EXPECT_EQ(Differing(ours, theirs), 0) << "case " << t << " low " << low << " high " << high;
+      for (bool extensions : {true, false}) {  // with AVX2 (when the CPU has it) and without
+        UseCpuExtensions(extensions);
+        Canny16(dx, dy, ours, low, high, false, scratch, 1020);
+        EXPECT_EQ(Differing(ours, theirs), 0) << "case " << t << " low " << low << " high " << high << " extensions " << extensions;
+      }
+      UseCpuExtensions(true);
       edges += cv::countNonZero(theirs);
     }
   }
