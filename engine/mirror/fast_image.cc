@@ -180,6 +180,44 @@ void BlockMeanRedMinusGreen(const cv::Mat& bgr, int factor, cv::Mat& out, std::v
   }
 }
 
+#if defined(__x86_64__) || defined(__i386__)
+namespace {
+
+__attribute__((target("avx2"))) inline __m256i Load16(const int16_t* a) {
+  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a));
+}
+
+// Sobel3x3's two passes over a row, sixteen pixels at a time with AVX2 (the
+// same whole-number sums); each returns how many pixels it did.
+__attribute__((target("avx2"))) int SobelVerticalAvx2(const uint8_t* u, const uint8_t* m, const uint8_t* d,
+                                                      int16_t* smooth, int16_t* diff, int w) {
+  int x = 0;
+  for (; x + 16 <= w; x += 16) {
+    const __m256i u16 = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(u + x)));
+    const __m256i m16 = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(m + x)));
+    const __m256i d16 = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(d + x)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(smooth + x),
+                        _mm256_add_epi16(_mm256_add_epi16(u16, _mm256_add_epi16(m16, m16)), d16));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(diff + x), _mm256_sub_epi16(d16, u16));
+  }
+  return x;
+}
+
+__attribute__((target("avx2"))) int SobelHorizontalAvx2(const int16_t* smooth, const int16_t* diff, int16_t* ox,
+                                                        int16_t* oy, int w) {
+  int x = 0;
+  for (; x + 16 <= w; x += 16) {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(ox + x), _mm256_sub_epi16(Load16(smooth + x + 1), Load16(smooth + x - 1)));
+    const __m256i c = Load16(diff + x);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(oy + x),
+                        _mm256_add_epi16(_mm256_add_epi16(Load16(diff + x - 1), _mm256_add_epi16(c, c)), Load16(diff + x + 1)));
+  }
+  return x;
+}
+
+}  // namespace
+#endif
+
 void Sobel3x3(const cv::Mat& grey, cv::Mat& dx, cv::Mat& dy, std::vector<int16_t>& rows, bool replicate) {
   CV_Assert(grey.type() == CV_8U);
   const int w = grey.cols, h = grey.rows;
@@ -195,6 +233,7 @@ void Sobel3x3(const cv::Mat& grey, cv::Mat& dx, cv::Mat& dy, std::vector<int16_t
   const bool reflect = !replicate;
   const int left = reflect && w > 1 ? 1 : 0, right = reflect && w > 1 ? w - 2 : w - 1;
   const int top = reflect && h > 1 ? 1 : 0, bottom = reflect && h > 1 ? h - 2 : h - 1;
+  const bool avx2 = CpuHasAvx2();
   for (int y = 0; y < h; ++y) {
     const int yu = y == 0 ? top : y - 1;
     const int yd = y == h - 1 ? bottom : y + 1;
@@ -202,6 +241,9 @@ void Sobel3x3(const cv::Mat& grey, cv::Mat& dx, cv::Mat& dy, std::vector<int16_t
     const uint8_t* m = grey.ptr<uint8_t>(y);
     const uint8_t* d = grey.ptr<uint8_t>(yd);
     int x = 0;
+#if defined(__x86_64__) || defined(__i386__)
+    if (avx2) x = SobelVerticalAvx2(u, m, d, smooth, diff, w);
+#endif
 #if CV_SIMD128
     for (; x + 16 <= w; x += 16) {
       cv::v_uint16x8 u0, u1, m0, m1, d0, d1;
@@ -224,6 +266,9 @@ void Sobel3x3(const cv::Mat& grey, cv::Mat& dx, cv::Mat& dy, std::vector<int16_t
     int16_t* ox = dx.ptr<int16_t>(y);
     int16_t* oy = dy.ptr<int16_t>(y);
     x = 0;
+#if defined(__x86_64__) || defined(__i386__)
+    if (avx2) x = SobelHorizontalAvx2(smooth, diff, ox, oy, w);
+#endif
 #if CV_SIMD128
     for (; x + 8 <= w; x += 8) {
       cv::v_store(ox + x, cv::v_load(smooth + x + 1) - cv::v_load(smooth + x - 1));
@@ -261,9 +306,6 @@ inline cv::v_int32x4 LoadGradient(const int16_t* g, cv::v_int32x4) { return cv::
 // The 16-bit suppression sixteen pixels at a time with AVX2, the same
 // integer tests as SuppressRow's (below): returns how many pixels of the
 // row it did.
-__attribute__((target("avx2"))) inline __m256i Load16(const int16_t* a) {
-  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(a));
-}
 __attribute__((target("avx2"))) inline __m256i Above16(__m256i a, __m256i b) { return _mm256_cmpgt_epi16(a, b); }
 // a >= b, as not (b > a)
 __attribute__((target("avx2"))) inline __m256i AtLeast16(__m256i a, __m256i b) {

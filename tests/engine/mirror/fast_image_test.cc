@@ -72,7 +72,12 @@ TEST(Sobel3x3, IsOpenCvsIsolatedSobelBitForBitReflectedOrReplicated) {
     rng.fill(a, cv::RNG::UNIFORM, 0, 256);
     images.push_back(a);
   }
-  for (const cv::Mat& g : images) {
+  // Each image with AVX2 (when the CPU has it), then without.
+  const size_t n_images = images.size();
+  for (size_t k = 0; k < 2 * n_images; ++k) {
+    const bool extensions = k < n_images;
+    const cv::Mat& g = images[k % n_images];
+    UseCpuExtensions(extensions);
     // The whole image, and a view whose surroundings must not be used.
     for (bool view : {false, true}) {
       const cv::Mat im = view && g.cols > 20 ? g(cv::Rect(11, 5, g.cols / 2, g.rows / 2)) : g;
@@ -91,7 +96,8 @@ TEST(Sobel3x3, IsOpenCvsIsolatedSobelBitForBitReflectedOrReplicated) {
       ++compared;
     }
   }
-  EXPECT_EQ(compared, 48);
+  UseCpuExtensions(true);
+  EXPECT_EQ(compared, 96);
   // Into views of larger buffers (the detector's window groups), nothing else written.
   cv::Mat g = images[0](cv::Rect(100, 80, 64, 48));
   cv::Mat bx(100, 120, CV_16S, cv::Scalar(7)), by(100, 120, CV_16S, cv::Scalar(7));
