@@ -562,9 +562,29 @@ std::optional<Fill> FillFinger(const cv::Mat& window, const cv::Mat& edges, cons
   const int col = std::clamp(cvRound(sum_x / n), 0, roi.width - 1);
   const double y_step = waist ? bottom_row + 0.5 : dy.empty() ? bottom_row + 1.0 : StepBelow(dy, bottom_row, col);
   fill.bottom = cv::Point2d(sum_x / n + roi.x, y_step + roi.y);
-  fill.mask = mask_out;  // into the caller's buffer, if given (compare writes in place an image of its size and type)
-  cv::compare(mask(Inner(roi)), 255, fill.mask, cv::CMP_EQ);
+  // 255 where the area is, into the caller's buffer if given (create keeps
+  // an image of this size and type in place).
+  fill.mask = mask_out;
+  fill.mask.create(roi.height, roi.width, CV_8U);
+  const int cols = roi.width;
+  for (int y = 0; y < roi.height; ++y) {
+    const uint8_t* m = mask.ptr<uint8_t>(y + 1) + 1;
+    uint8_t* out = fill.mask.ptr<uint8_t>(y);
+    for (int x = 0; x < cols; ++x) out[x] = m[x] == 255 ? 255 : 0;
+  }
   return fill;
+}
+
+bool EndCutByBorder(const cv::Mat& area, const cv::Rect& roi, int image_cols, double bottom_y, double rows) {
+  CV_Assert(area.type() == CV_8U && area.size() == roi.size());
+  const bool at_left = roi.x == 0, at_right = roi.x + roi.width == image_cols;
+  if (!at_left && !at_right) return false;
+  const int bottom = std::min(area.rows - 1, cvFloor(bottom_y) - roi.y);
+  for (int y = std::max(0, bottom - cvCeil(rows)); y <= bottom; ++y) {
+    const uint8_t* a = area.ptr<uint8_t>(y);
+    if ((at_left && a[0]) || (at_right && a[area.cols - 1])) return true;
+  }
+  return false;
 }
 
 double EndChordCentre(const cv::Mat& area, int rows, int from_row) {
@@ -1623,8 +1643,13 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     }
     outcome = WindowOutcome::kLowScore;
     cv::Point2d tip = fill->bottom;
+    // An end the image's left or right border cuts: the corrections below
+    // assume the whole rounded end in view (its chords' middles, its circle).
+    const bool cut_by_border =
+        options_.border_cut_widths > 0 &&
+        EndCutByBorder(fill->mask, roi, image.cols, fill->bottom.y, options_.border_cut_widths * width_px);
     // Its column: the middle of the rounded end's lowest rows (their chords).
-    if (options_.end_chord_widths > 0) {
+    if (options_.end_chord_widths > 0 && !cut_by_border) {
       const double cx = EndChordCentre(fill->mask, std::max(1, cvRound(options_.end_chord_widths * width_px)),
                                        cvFloor(fill->bottom.y) - roi.y + 1);
       if (cx >= 0) tip.x = cx + roi.x;
@@ -1635,7 +1660,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     // (straight down into the glass, as this camera sees it, which leans
     // away from the image's vertical off the image's centre). So move along
     // the circle to its extreme in m, then r (1 - cos(depression)) back up m.
-    if (geometry) {
+    if (geometry && !cut_by_border) {
       const double md = geometry->MirrorDirectionDegFast(tip) * CV_PI / 180;
       const double dep = geometry->DepressionRadFast(tip);
       const double r = 0.5 * width_px;

@@ -196,6 +196,13 @@ bool RoundEndUnder(const cv::Mat& edges, const cv::Point2d& bottom, double width
 // runs along the edge it was found by. 0 when no row does.
 double EdgeSupport(const cv::Mat& mask, cv::Point origin, const EdgeLine& edge, int side, double tolerance_px);
 
+// Whether a window's area (CV_8U, the window `roi` of an image image_cols
+// wide) reaches the image's left or right border in its lowest rows: from
+// the row of bottom_y (image coordinates) up `rows` rows. Such an end is cut
+// by the border, and its tip is where the area ends, not where a whole
+// rounded end would put it.
+bool EndCutByBorder(const cv::Mat& area, const cv::Rect& roi, int image_cols, double bottom_y, double rows);
+
 // The finger's image direction from its area: the slope m (x = m y + b,
 // window pixels) of the line through the middles of the area's rows from
 // half a width above bottom_y (the rounded end's rows lean however the end

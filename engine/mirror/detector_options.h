@@ -73,6 +73,7 @@ struct DetectorOptions {
   double end_chroma = 0.02;            // the area ends where its rows below the seed turn this far from the body's chromaticity (0: off)
   double min_finger_width_mm = 8;      // a finger's width between its two edges
   double max_finger_width_mm = 26;
+  double border_cut_widths = 0.5;      // an end the image's left or right border cuts (the area there in its lowest rows, this many widths up) keeps its tip where the area ends (0: off)
   double end_chord_widths = 0.1;       // the tip's column: the median middle of the area's rows from its lowest up this many widths (0: the lowest row's mean)
   double min_score = 0.35;             // detections below this confidence are dropped
   double tip_in_area_drops = 1;        // 1: a tip inside a lower tip's area is that finger's, stopped higher: dropped

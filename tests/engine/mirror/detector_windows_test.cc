@@ -1,5 +1,8 @@
 // The low-resolution windows on a constructed frame: which fingers the
 // high-resolution pass gets to look at.
+#include <algorithm>
+#include <cstdio>
+
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
@@ -174,6 +177,50 @@ TEST(CameraDetectorWindows, AnUprightEdgeBeyondTheDisplayIsTheSceneNotAHoveringF
 // inside the lower one's area and is dropped, in either order; a tip as
 // high beside the finger (another finger's) is kept, and so is the higher
 // one with the rule off.
+// A finger standing on the glass at the image's left border: a third of its
+// rounded end lies outside the image. Its tip is where the area ends; the
+// corrections for a whole end (the middle of its lowest chords, the circle
+// about its centre) would move it half a width sideways.
+TEST(CameraDetectorWindows, AFingertipTheImageBorderCutsStaysWhereItsAreaEnds) {
+  sim::Rig rig = sim::MakeRig(sim::RigOptions{});
+  MirrorGeometry g(rig.cameras[0], rig.display);
+  // The foot of the finger: a point of the glass that this camera sees 4 px
+  // from its left border, a third of the way down the display.
+  cv::Point3d foot(0, 0.35 * rig.display.height_mm, 0);
+  for (double x = 0; x < rig.display.width_mm; x += 0.25) {
+    const cv::Point2d p = g.camera().Project({x, foot.y, 0});
+    if (p.x >= 4 && p.x < 40) {
+      foot.x = x;
+      break;
+    }
+  }
+  const cv::Point2d tip = g.camera().Project(foot);
+  ASSERT_GE(tip.x, 4);
+  ASSERT_LT(tip.x, 6);
+  const double ppm = g.PxPerMm(foot);
+  const int r = cvRound(8 * ppm), y_tip = cvRound(tip.y), x_tip = cvRound(tip.x);
+  cv::Mat image(480, 640, CV_8UC3, cv::Scalar(75, 80, 85));  // the glass
+  const cv::Scalar wall(126, 126, 126), dark(40, 40, 40), skin(90, 110, 170);
+  cv::rectangle(image, cv::Point(0, 0), cv::Point(639, y_tip - r), dark, cv::FILLED);
+  cv::rectangle(image, cv::Point(0, y_tip - r), cv::Point(639, y_tip + 2), wall, cv::FILLED);
+  cv::rectangle(image, cv::Point(0, 0), cv::Point(x_tip + r, y_tip - r), skin, cv::FILLED);
+  cv::circle(image, cv::Point(x_tip, y_tip - r), r, skin, cv::FILLED);
+  for (double widths : {0.5, 0.0}) {
+    DetectorOptions o;
+    o.border_cut_widths = widths;
+    CameraDetector det(o, g);
+    const DetectorStages& st = det.Process(image);
+    double nearest = 1e9;
+    for (const Detection& d : st.detections) nearest = std::min(nearest, cv::norm(d.tip_px - tip));
+    std::printf("border_cut_widths %.1f: %zu detections, nearest %.2f px\n", widths, st.detections.size(), nearest);
+    if (widths > 0) {
+      EXPECT_LT(nearest, 3) << "the tip where the area ends";
+    } else {
+      EXPECT_GT(nearest, 5) << "without the rule, moved as a whole end would be";
+    }
+  }
+}
+
 TEST(OnePerFingertip, ATipInsideALowerTipsAreaIsThatFingers) {
   const std::vector<cv::Rect> rois = {cv::Rect(70, 60, 60, 100), cv::Rect(80, 50, 50, 90)};
   std::vector<cv::Mat> areas = {cv::Mat::zeros(rois[0].size(), CV_8U), cv::Mat::zeros(rois[1].size(), CV_8U)};

@@ -370,6 +370,24 @@ TEST(SkinRunPx, CountsSkinAcrossARowUpToAnEdgeNonSkinOrTheLimit) {
   EXPECT_EQ(SkinRunPx(image(cv::Rect(30, 0, 70, 10)), {5, 5}, none, {0, 0}, 100, o), 30);
 }
 
+TEST(EndCutByBorder, AnAreaReachingTheImagesSideBorderInItsLowestRows) {
+  cv::Mat area(40, 30, CV_8U, cv::Scalar(0));
+  area(cv::Rect(0, 0, 20, 30)).setTo(255);  // the area, its lowest row 29, touching the window's left column
+  const double bottom_y = 100 + 29.5;        // the window's top is image row 100
+  // At the image's left border (window x 0), the right one (the window ends at the image's width), neither.
+  EXPECT_TRUE(EndCutByBorder(area, cv::Rect(0, 100, 30, 40), 640, bottom_y, 5));
+  EXPECT_FALSE(EndCutByBorder(area, cv::Rect(610, 100, 30, 40), 640, bottom_y, 5));
+  EXPECT_FALSE(EndCutByBorder(area, cv::Rect(200, 100, 30, 40), 640, bottom_y, 5));
+  // It touches only higher up: not within the lowest rows.
+  area(cv::Rect(0, 20, 3, 10)).setTo(0);
+  EXPECT_FALSE(EndCutByBorder(area, cv::Rect(0, 100, 30, 40), 640, bottom_y, 5));
+  EXPECT_TRUE(EndCutByBorder(area, cv::Rect(0, 100, 30, 40), 640, bottom_y, 10));
+  // The right border.
+  cv::Mat right(40, 30, CV_8U, cv::Scalar(0));
+  right(cv::Rect(12, 0, 18, 30)).setTo(255);
+  EXPECT_TRUE(EndCutByBorder(right, cv::Rect(610, 100, 30, 40), 640, bottom_y, 5));
+}
+
 TEST(FloodFill4, FillsWhatCvFloodFillFills) {
   cv::RNG rng(1);
   int compared = 0;
