@@ -355,6 +355,56 @@ __attribute__((target("avx2"))) int SuppressRow16Avx2(const int16_t* p, const in
 }
 #endif
 
+#if defined(__x86_64__) || defined(__i386__)
+// The 32-bit suppression eight pixels at a time with AVX2: OpenCV's test
+// in the same 32-bit arithmetic as SuppressRow's four-lane one.
+__attribute__((target("avx2"))) int SuppressRow32Avx2(const int32_t* p, const int32_t* c, const int32_t* n,
+                                                      const int16_t* xr, const int16_t* yr, int w, int low, int high,
+                                                      int tg22, uint8_t* m, uint8_t**& stack) {
+  const __m256i v_low = _mm256_set1_epi32(low), v_high = _mm256_set1_epi32(high), v_tg22 = _mm256_set1_epi32(tg22);
+  const __m256i zero = _mm256_setzero_si256(), ones = _mm256_set1_epi32(-1);
+  int x = 0;
+  for (; x + 8 <= w; x += 8) {
+    const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(c + x));
+    const __m256i above_low = _mm256_cmpgt_epi32(v, v_low);
+    if (_mm256_testz_si256(above_low, above_low)) continue;
+    const __m256i xs = _mm256_cvtepi16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(xr + x)));
+    const __m256i ys = _mm256_cvtepi16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(yr + x)));
+    const __m256i ax = _mm256_abs_epi32(xs), ay = _mm256_slli_epi32(_mm256_abs_epi32(ys), 15);
+    const __m256i tg22x = _mm256_mullo_epi32(ax, v_tg22), tg67x = _mm256_add_epi32(tg22x, _mm256_slli_epi32(ax, 16));
+    const __m256i horizontal = _mm256_cmpgt_epi32(tg22x, ay), vertical = _mm256_cmpgt_epi32(ay, tg67x);
+    const __m256i opposite = _mm256_cmpgt_epi32(zero, _mm256_xor_si256(xs, ys));
+    const __m256i cl = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(c + x - 1));
+    const __m256i cr = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(c + x + 1));
+    const __m256i pu = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + x));
+    const __m256i nd = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(n + x));
+    const __m256i pl = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + x - 1));
+    const __m256i pr = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + x + 1));
+    const __m256i nl = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(n + x - 1));
+    const __m256i nr = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(n + x + 1));
+    const __m256i keep_h = _mm256_and_si256(_mm256_cmpgt_epi32(v, cl), _mm256_andnot_si256(_mm256_cmpgt_epi32(cr, v), ones));
+    const __m256i keep_v = _mm256_and_si256(_mm256_cmpgt_epi32(v, pu), _mm256_andnot_si256(_mm256_cmpgt_epi32(nd, v), ones));
+    const __m256i before = _mm256_blendv_epi8(pl, pr, opposite), after = _mm256_blendv_epi8(nr, nl, opposite);
+    const __m256i keep_d = _mm256_and_si256(_mm256_cmpgt_epi32(v, before), _mm256_cmpgt_epi32(v, after));
+    const __m256i kept = _mm256_and_si256(
+        above_low, _mm256_blendv_epi8(_mm256_blendv_epi8(keep_d, keep_v, vertical), keep_h, horizontal));
+    unsigned bits = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(kept)));
+    if (!bits) continue;
+    const unsigned strong = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(v, v_high))));
+    for (; bits; bits &= bits - 1) {
+      const int k = __builtin_ctz(bits);
+      if ((strong >> k) & 1) {
+        m[x + k] = 2;
+        *stack++ = m + x + k;
+      } else {
+        m[x + k] = 0;
+      }
+    }
+  }
+  return x;
+}
+#endif
+
 template <class T>
 void SuppressRow(const T* p, const T* c, const T* n, const int16_t* xr, const int16_t* yr, int w, int low, int high,
                  int tg22, uint8_t* m, uint8_t**& stack, bool avx2) {
@@ -370,8 +420,11 @@ void SuppressRow(const T* p, const T* c, const T* n, const int16_t* xr, const in
   };
   int x = 0;
 #if defined(__x86_64__) || defined(__i386__)
-  if constexpr (kNarrow) {
-    if (avx2) x = SuppressRow16Avx2(p, c, n, xr, yr, w, low, high, tg22, m, stack);
+  if (avx2) {
+    if constexpr (kNarrow)
+      x = SuppressRow16Avx2(p, c, n, xr, yr, w, low, high, tg22, m, stack);
+    else
+      x = SuppressRow32Avx2(p, c, n, xr, yr, w, low, high, tg22, m, stack);
   }
 #else
   (void)avx2;

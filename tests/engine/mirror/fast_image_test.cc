@@ -128,14 +128,15 @@ TEST(Canny16, IsOpenCvsCannyBitForBit) {
       for (bool l2 : {false, true}) {
         for (auto [low, high] : {std::pair{20.0, 80.0}, std::pair{10.0, 28.0}, std::pair{60.0, 30.0}}) {
           cv::Mat ours, theirs, narrow;
-          Canny16(dx, dy, ours, low, high, l2, scratch);
           cv::Canny(dx, dy, theirs, low, high, l2);
-          EXPECT_EQ(Differing(ours, theirs), 0) << im.size() << " l2 " << l2 << " low " << low << " high " << high;
           EXPECT_GT(cv::countNonZero(theirs), 0);  // the test compares edges, not two empty maps
-          // The 16-bit suppression (L1 of an 8-bit image's Sobel gradients),
-          // with AVX2 (when the CPU has it) and without.
+          // The 32-bit suppression, and the 16-bit one (L1 of an 8-bit
+          // image's Sobel gradients), with AVX2 (when the CPU has it) and without.
           for (bool extensions : {true, false}) {
             UseCpuExtensions(extensions);
+            Canny16(dx, dy, ours, low, high, l2, scratch);
+            EXPECT_EQ(Differing(ours, theirs), 0)
+                << im.size() << " l2 " << l2 << " low " << low << " high " << high << " extensions " << extensions;
             Canny16(dx, dy, narrow, low, high, l2, scratch, 4 * 255);
             EXPECT_EQ(Differing(narrow, theirs), 0)
                 << im.size() << " l2 " << l2 << " low " << low << " high " << high << " narrow, extensions " << extensions;
@@ -145,9 +146,13 @@ TEST(Canny16, IsOpenCvsCannyBitForBit) {
       }
       if (!isolated_view) {  // Canny of the image itself: its own gradients, border replicated
         cv::Mat ours, theirs;
-        Canny16(dx, dy, ours, 10, 28, true, scratch);
         cv::Canny(im, theirs, 10, 28, 3, true);
-        EXPECT_EQ(Differing(ours, theirs), 0) << im.size();
+        for (bool extensions : {true, false}) {
+          UseCpuExtensions(extensions);
+          Canny16(dx, dy, ours, 10, 28, true, scratch);
+          EXPECT_EQ(Differing(ours, theirs), 0) << im.size() << " extensions " << extensions;
+        }
+        UseCpuExtensions(true);
       }
       ++images;
     }
