@@ -302,6 +302,26 @@ inline cv::v_int32x4 LoadGradient(const int16_t* g, cv::v_int32x4) { return cv::
 // which is never a whole number for ax > 0 (tg22 is odd), they are ay <=
 // floor(t) and ay - 2 ax > floor(t), and floor(t) is the high half of the
 // 16-bit product (2 ax) tg22. (ax = ay = 0 has magnitude 0, never above low.)
+// A kept pixel q: an edge (2, and onto the stack) when strong, else a
+// candidate for hysteresis (0).
+inline void Keep(uint8_t* q, bool strong, uint8_t**& stack) {
+  if (strong) {
+    *q = 2;
+    *stack++ = q;
+  } else {
+    *q = 0;
+  }
+}
+
+// The kept pixels of a vector's mask bits (1 << shift bits a pixel, the
+// lowest of them set for a kept one; `strong` in the same layout) from m.
+inline void KeepBits(unsigned bits, unsigned strong, int shift, uint8_t* m, uint8_t**& stack) {
+  for (; bits; bits &= bits - 1) {
+    const int b = __builtin_ctz(bits);
+    Keep(m + (b >> shift), (strong >> b) & 1, stack);
+  }
+}
+
 #if defined(__x86_64__) || defined(__i386__)
 // The 16-bit suppression sixteen pixels at a time with AVX2, the same
 // integer tests as SuppressRow's (below): returns how many pixels of the
@@ -341,15 +361,7 @@ __attribute__((target("avx2"))) int SuppressRow16Avx2(const int16_t* p, const in
     unsigned bits = static_cast<unsigned>(_mm256_movemask_epi8(kept)) & 0x55555555u;
     if (!bits) continue;
     const unsigned strong = static_cast<unsigned>(_mm256_movemask_epi8(_mm256_cmpgt_epi16(v, v_high)));
-    for (; bits; bits &= bits - 1) {
-      const int b = __builtin_ctz(bits), k = b >> 1;
-      if ((strong >> b) & 1) {
-        m[x + k] = 2;
-        *stack++ = m + x + k;
-      } else {
-        m[x + k] = 0;
-      }
-    }
+    KeepBits(bits, strong, 1, m + x, stack);
   }
   return x;
 }
@@ -391,15 +403,7 @@ __attribute__((target("avx2"))) int SuppressRow32Avx2(const int32_t* p, const in
     unsigned bits = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(kept)));
     if (!bits) continue;
     const unsigned strong = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(v, v_high))));
-    for (; bits; bits &= bits - 1) {
-      const int k = __builtin_ctz(bits);
-      if ((strong >> k) & 1) {
-        m[x + k] = 2;
-        *stack++ = m + x + k;
-      } else {
-        m[x + k] = 0;
-      }
-    }
+    KeepBits(bits, strong, 0, m + x, stack);
   }
   return x;
 }
@@ -410,14 +414,6 @@ void SuppressRow(const T* p, const T* c, const T* n, const int16_t* xr, const in
                  int tg22, uint8_t* m, uint8_t**& stack, bool avx2) {
   constexpr bool kNarrow = std::is_same_v<T, int16_t>;
   constexpr int kShift = 15;
-  auto keep = [&](int x, bool strong) {
-    if (strong) {
-      m[x] = 2;
-      *stack++ = m + x;
-    } else {
-      m[x] = 0;
-    }
-  };
   int x = 0;
 #if defined(__x86_64__) || defined(__i386__)
   if (avx2) {
@@ -458,10 +454,7 @@ void SuppressRow(const T* p, const T* c, const T* n, const int16_t* xr, const in
     unsigned bits = static_cast<unsigned>(cv::v_signmask(kept));
     if (!bits) continue;
     const unsigned strong = static_cast<unsigned>(cv::v_signmask(kept & (v > v_high)));
-    for (; bits; bits &= bits - 1) {
-      const int k = __builtin_ctz(bits);
-      keep(x + k, (strong >> k) & 1);
-    }
+    KeepBits(bits, strong, 0, m + x, stack);
   }
 #endif
   for (; x < w; ++x) {
@@ -486,7 +479,7 @@ void SuppressRow(const T* p, const T* c, const T* n, const int16_t* xr, const in
       const int sg = (xs ^ ys) < 0 ? -1 : 1;
       kept = v > p[x - sg] && v > n[x + sg];
     }
-    if (kept) keep(x, v > high);
+    if (kept) Keep(m + x, v > high, stack);
   }
 }
 
