@@ -13,6 +13,7 @@
 #include "engine/core/error.h"
 #include "engine/hand/hand_tracker.h"
 #include "engine/io/source.h"
+#include "engine/mirror/fast_image.h"
 #include "engine/pipeline/mirror_pipeline.h"
 #include "engine/sim/depth_hand.h"
 #include "engine/sim/sim_source.h"
@@ -25,6 +26,7 @@ struct BenchArgs {
   std::string session;
   int frames = 90;
   double seconds_per_case = 2.0;
+  bool baseline_kernels = false;
 };
 
 struct Timing {
@@ -58,6 +60,9 @@ Timing TimeOver(const std::vector<FrameSet>& sets, double seconds, const std::fu
 
 int RunBench(const BenchArgs& a) {
   cv::setNumThreads(1);  // one core: OpenCV's own workers off too
+  // The detector's kernels take their SSSE3 and AVX2 paths where the CPU
+  // has them; --baseline-kernels times the x86-64 baseline paths instead.
+  mirror::UseCpuExtensions(!a.baseline_kernels);
   std::vector<FrameSet> sets;
   std::vector<std::string> cameras;
   Calibration cal;
@@ -141,7 +146,8 @@ int RunBench(const BenchArgs& a) {
                       {"multires_p99_ms", multi.Quantile(0.99)},
                       {"cameras", cameras.size()},
                       {"width", width},
-                      {"height", height}};
+                      {"height", height},
+                      {"cpu_paths", {{"ssse3", mirror::CpuHasSsse3()}, {"avx2", mirror::CpuHasAvx2()}}}};
   PrintSummary(j);
   return 0;
 }
@@ -154,10 +160,14 @@ void AddBenchCommand(CLI::App& app, int& exit_code) {
       "bench", "Preloads a session's frames (default: the simulated rig) and times on one thread, in the same run over the "
                "same frames: the multi-resolution tracker, the same at full resolution, and plain OpenCV Canny + "
                "HoughLinesP; also the depth hand tracker. Last line: JSON with multires_fps, fullres_fps, opencv_fps "
-               "(frame sets per second), multires_p50_ms, multires_p99_ms, cameras, width, height");
+               "(frame sets per second), multires_p50_ms, multires_p99_ms, cameras, width, height, and cpu_paths (which of "
+               "the detector's SSSE3 and AVX2 kernel paths ran)");
   cmd->add_option("--session", a->session, "Mirror session to time (needs its calibration.yaml)");
   cmd->add_option("--frames", a->frames, "Frame sets to preload")->check(CLI::Range(1, 10000))->capture_default_str();
   cmd->add_option("--seconds", a->seconds_per_case, "At least this long per case")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_flag("--baseline-kernels", a->baseline_kernels,
+                "Time the detector's x86-64 baseline kernels, not the SSSE3 and AVX2 paths it takes where the CPU has "
+                "them (the detections are the same either way)");
   cmd->callback([a, &exit_code] { exit_code = Guarded([&] { return RunBench(*a); }); });
 }
 

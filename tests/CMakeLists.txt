@@ -13,7 +13,7 @@ mt_add_test(sim_test
           engine/sim/scene_test.cc engine/sim/sim_source_test.cc engine/stereo/triangulate_test.cc
           engine/stereo/correspondence_test.cc
   DEPS mt_sim mt_stereo)
-mt_add_test(cli_test SOURCES app/cli_test.cc DEPS mt_io mt_sim)
+mt_add_test(cli_test SOURCES app/cli_test.cc DEPS mt_io mt_sim mt_mirror)
 target_compile_definitions(cli_test PRIVATE MT_EXE="$<TARGET_FILE:mirrortrack>")
 add_dependencies(cli_test mirrortrack)
 

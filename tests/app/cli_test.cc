@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/mirror/fast_image.h"
 #include "engine/io/csv.h"
 #include "engine/io/session.h"
 #include "tests/support/temp_dir.h"
@@ -524,6 +525,15 @@ TEST(CliBench, TimesTheTrackerAndItsBaselinesInOneRun) {
   EXPECT_EQ(j["width"], 640);
   EXPECT_EQ(j["height"], 480);
   EXPECT_LE(j["multires_p50_ms"].get<double>(), j["multires_p99_ms"].get<double>());
+  // Which kernel paths ran: the CPU's, or the baseline when asked for.
+  ASSERT_TRUE(j.contains("cpu_paths"));
+  EXPECT_EQ(j["cpu_paths"]["avx2"].get<bool>(), mt::mirror::CpuHasAvx2());
+  const CmdResult base = Exec("bench --frames 2 --seconds 0.1 --baseline-kernels");
+  ASSERT_EQ(base.code, 0) << base.err;
+  const auto jb = nlohmann::json::parse(LastLine(base.out));
+  EXPECT_FALSE(jb["cpu_paths"]["avx2"].get<bool>());
+  EXPECT_FALSE(jb["cpu_paths"]["ssse3"].get<bool>());
+  EXPECT_GT(jb["multires_fps"].get<double>(), 0);
   EXPECT_EQ(Exec("bench --session /no/such/session").code, 2);
 }
 
