@@ -9,7 +9,7 @@
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
-#if defined(__x86_64__) || defined(__i386__)
+#ifdef MT_X86_KERNELS
 #include <immintrin.h>
 #endif
 
@@ -673,7 +673,7 @@ std::vector<Detection> OnePerFingertip(std::vector<Detection> detections, const 
   return kept;
 }
 
-#if defined(__x86_64__) || defined(__i386__)
+#ifdef MT_X86_KERNELS
 namespace {
 
 // SkinMask's 16 pixels at a time with AVX2 (eight floats a step) and SSSE3's
@@ -735,14 +735,14 @@ void SkinMask(const cv::Mat& bgr, const DetectorOptions& o, cv::Mat& out) {
   out.create(bgr.size(), CV_8U);
   const float min_r = static_cast<float>(o.min_skin_r), max_r = static_cast<float>(o.max_skin_r);
   const float min_g = static_cast<float>(o.min_skin_g), max_g = static_cast<float>(o.max_skin_g);
-#if defined(__x86_64__) || defined(__i386__)
+#ifdef MT_X86_KERNELS
   const bool avx2 = CpuHasAvx2();
 #endif
   for (int y = 0; y < bgr.rows; ++y) {
     const uint8_t* p = bgr.ptr<uint8_t>(y);
     uint8_t* m = out.ptr<uint8_t>(y);
     int x = 0;
-#if defined(__x86_64__) || defined(__i386__)
+#ifdef MT_X86_KERNELS
     if (avx2) x = SkinRowAvx2(p, m, bgr.cols, min_r, max_r, min_g, max_g);
 #endif
 #if CV_SIMD128

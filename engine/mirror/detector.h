@@ -203,13 +203,6 @@ double EdgeSupport(const cv::Mat& mask, cv::Point origin, const EdgeLine& edge, 
 // rounded end would put it.
 bool EndCutByBorder(const cv::Mat& area, const cv::Rect& roi, int image_cols, double bottom_y, double rows);
 
-// The finger's image direction from its area: the slope m (x = m y + b,
-// window pixels) of the line through the middles of the area's rows from
-// half a width above bottom_y (the rounded end's rows lean however the end
-// is lit) up to `widths` widths. The edges a window was built on are often
-// one side's, the scene's or another finger's: on seeds 7 and 62 their mean
-// slope was more than 30 deg off for 18% of the tips found (a lone edge's:
-// 23%), the area's midline for 12% (16%). None with too few rows.
 // The middle column of a rounded end: the median, over the area's lowest
 // row and the `rows` above it, of each row's middle between its leftmost and
 // rightmost pixel of the area (CV_8U, nonzero inside). The lowest row is the
@@ -217,6 +210,13 @@ bool EndCutByBorder(const cv::Mat& area, const cv::Rect& roi, int image_cols, do
 // there is none.
 double EndChordCentre(const cv::Mat& area, int rows, int from_row = 1 << 30);
 
+// The finger's image direction from its area: the slope m (x = m y + b,
+// window pixels) of the line through the middles of the area's rows from
+// half a width above bottom_y (the rounded end's rows lean however the end
+// is lit) up to `widths` widths. The edges a window was built on are often
+// one side's, the scene's or another finger's: on seeds 7 and 62 their mean
+// slope was more than 30 deg off for 18% of the tips found (a lone edge's:
+// 23%), the area's midline for 12% (16%). None with too few rows.
 std::optional<double> AreaAxisSlope(const cv::Mat& area, double bottom_y, double width_px, double widths);
 
 // One detection per fingertip: windows overlap (and a single edge is tried

@@ -8,7 +8,7 @@
 
 #include <opencv2/core/hal/intrin.hpp>
 
-#if defined(__x86_64__) || defined(__i386__)
+#ifdef MT_X86_KERNELS
 #include <immintrin.h>
 #endif
 
@@ -20,23 +20,19 @@ std::atomic<bool> g_extensions{true};
 
 void UseCpuExtensions(bool on) { g_extensions.store(on, std::memory_order_relaxed); }
 
+#ifdef MT_X86_KERNELS
 bool CpuHasSsse3() {
-#if defined(__x86_64__) || defined(__i386__)
   static const bool has = __builtin_cpu_supports("ssse3");
   return has && g_extensions.load(std::memory_order_relaxed);
-#else
-  return false;
-#endif
 }
-
 bool CpuHasAvx2() {
-#if defined(__x86_64__) || defined(__i386__)
   static const bool has = __builtin_cpu_supports("avx2");
   return has && g_extensions.load(std::memory_order_relaxed);
-#else
-  return false;
-#endif
 }
+#else
+bool CpuHasSsse3() { return false; }
+bool CpuHasAvx2() { return false; }
+#endif
 
 void AreaDownscale4(const cv::Mat& grey, cv::Mat& out) {
   CV_Assert(grey.type() == CV_8U);
@@ -60,7 +56,7 @@ void AreaDownscale4(const cv::Mat& grey, cv::Mat& out) {
   }
 }
 
-#if defined(__x86_64__) || defined(__i386__)
+#ifdef MT_X86_KERNELS
 namespace {
 
 // R - G summed over blocks of an even factor, with SSSE3's pmaddubsw: the
@@ -74,14 +70,12 @@ __attribute__((target("ssse3"))) void BlockRedMinusGreenSsse3(const cv::Mat& bgr
   const int per_block = 3 * factor / 2;
   pair_sums.resize(static_cast<size_t>(pairs));
   int16_t* sums = pair_sums.data();
-  // The weight of byte j is that of channel j % 3; a vector at byte 16 k
-  // starts at channel (16 k) % 3 = k % 3.
-  auto weights = [](int first_channel) {
+  // The weight of byte j is that of its channel, j % 3 (B 0, G -1, R +1);
+  // a vector at byte 16 k starts at channel (16 k) % 3 = k % 3.
+  auto weight = [](int j) { return j % 3 == 0 ? 0 : j % 3 == 1 ? -1 : 1; };
+  auto weights = [&](int first_channel) {
     alignas(16) int8_t w[16];
-    for (int j = 0; j < 16; ++j) {
-      const int c = (first_channel + j) % 3;
-      w[j] = static_cast<int8_t>(c == 0 ? 0 : c == 1 ? -1 : 1);
-    }
+    for (int j = 0; j < 16; ++j) w[j] = static_cast<int8_t>(weight(first_channel + j));
     return _mm_load_si128(reinterpret_cast<const __m128i*>(w));
   };
   const __m128i w0 = weights(0), w1 = weights(1), w2 = weights(2);
@@ -106,8 +100,7 @@ __attribute__((target("ssse3"))) void BlockRedMinusGreenSsse3(const cv::Mat& bgr
         _mm_storeu_si128(d + 2, s2);
       }
       for (; j < bytes; j += 2) {
-        auto wt = [](int b) { return b % 3 == 0 ? 0 : b % 3 == 1 ? -1 : 1; };
-        const int v = wt(j) * p[j] + wt(j + 1) * p[j + 1];
+        const int v = weight(j) * p[j] + weight(j + 1) * p[j + 1];
         sums[j / 2] = static_cast<int16_t>(k > 0 ? sums[j / 2] + v : v);
       }
     }
@@ -134,7 +127,7 @@ void BlockMeanRedMinusGreen(const cv::Mat& bgr, int factor, cv::Mat& out, std::v
   CV_Assert(bgr.type() == CV_8UC3 && factor >= 1 && factor <= 128);  // a column's sum over a block's rows fits 16 bits
   const int cols = bgr.cols / factor, rows = bgr.rows / factor, w = cols * factor;
   out.create(rows, cols, CV_32F);
-#if defined(__x86_64__) || defined(__i386__)
+#ifdef MT_X86_KERNELS
   if (factor % 2 == 0 && CpuHasSsse3()) {
     BlockRedMinusGreenSsse3(bgr, factor, out, row_sums);
     return;
@@ -180,7 +173,7 @@ void BlockMeanRedMinusGreen(const cv::Mat& bgr, int factor, cv::Mat& out, std::v
   }
 }
 
-#if defined(__x86_64__) || defined(__i386__)
+#ifdef MT_X86_KERNELS
 namespace {
 
 __attribute__((target("avx2"))) inline __m256i Load16(const int16_t* a) {
@@ -241,7 +234,7 @@ void Sobel3x3(const cv::Mat& grey, cv::Mat& dx, cv::Mat& dy, std::vector<int16_t
     const uint8_t* m = grey.ptr<uint8_t>(y);
     const uint8_t* d = grey.ptr<uint8_t>(yd);
     int x = 0;
-#if defined(__x86_64__) || defined(__i386__)
+#ifdef MT_X86_KERNELS
     if (avx2) x = SobelVerticalAvx2(u, m, d, smooth, diff, w);
 #endif
 #if CV_SIMD128
@@ -266,7 +259,7 @@ void Sobel3x3(const cv::Mat& grey, cv::Mat& dx, cv::Mat& dy, std::vector<int16_t
     int16_t* ox = dx.ptr<int16_t>(y);
     int16_t* oy = dy.ptr<int16_t>(y);
     x = 0;
-#if defined(__x86_64__) || defined(__i386__)
+#ifdef MT_X86_KERNELS
     if (avx2) x = SobelHorizontalAvx2(smooth, diff, ox, oy, w);
 #endif
 #if CV_SIMD128
@@ -322,7 +315,7 @@ inline void KeepBits(unsigned bits, unsigned strong, int shift, uint8_t* m, uint
   }
 }
 
-#if defined(__x86_64__) || defined(__i386__)
+#ifdef MT_X86_KERNELS
 // The 16-bit suppression sixteen pixels at a time with AVX2, the same
 // integer tests as SuppressRow's (below): returns how many pixels of the
 // row it did.
@@ -367,7 +360,7 @@ __attribute__((target("avx2"))) int SuppressRow16Avx2(const int16_t* p, const in
 }
 #endif
 
-#if defined(__x86_64__) || defined(__i386__)
+#ifdef MT_X86_KERNELS
 // The 32-bit suppression eight pixels at a time with AVX2: OpenCV's test
 // in the same 32-bit arithmetic as SuppressRow's four-lane one.
 __attribute__((target("avx2"))) int SuppressRow32Avx2(const int32_t* p, const int32_t* c, const int32_t* n,
@@ -415,7 +408,7 @@ void SuppressRow(const T* p, const T* c, const T* n, const int16_t* xr, const in
   constexpr bool kNarrow = std::is_same_v<T, int16_t>;
   constexpr int kShift = 15;
   int x = 0;
-#if defined(__x86_64__) || defined(__i386__)
+#ifdef MT_X86_KERNELS
   if (avx2) {
     if constexpr (kNarrow)
       x = SuppressRow16Avx2(p, c, n, xr, yr, w, low, high, tg22, m, stack);

@@ -9,6 +9,12 @@
 
 #include <opencv2/core.hpp>
 
+// The SSSE3 and AVX2 paths exist on x86 builds only (elsewhere the
+// baseline paths run).
+#if defined(__x86_64__) || defined(__i386__)
+#define MT_X86_KERNELS 1
+#endif
+
 namespace mt::mirror {
 
 // Kernels with a faster path for instructions beyond the x86-64 baseline
