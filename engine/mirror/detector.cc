@@ -384,7 +384,11 @@ void GrowPastShadingEdge(const cv::Mat& window, cv::Mat& mask, const cv::Rect& r
 // A finger touching the glass meets its reflection at the tip, and the area
 // may have run on into the reflection: the two rounded ends make a waist.
 // Cuts at the first waist below from_row (narrow, and widening again soon
-// below it); true when it cut.
+// below it); true when it cut. A row's width is its span, leftmost to
+// rightmost pixel of the area: an edge inside the finger that the area grew
+// around or was merged across (a shading line over its rounded end) leaves
+// few of the row's pixels in the area, but no waist in its outline
+// (seed 81, camera 1, frame 124: cut 7 px above the tip).
 // Frees the area's pixels from `row` down (the mask's inside, window
 // coordinates) and ends its box above that row.
 void CutAreaFrom(cv::Mat& inside, int row, cv::Rect& box) {
@@ -397,9 +401,10 @@ bool CutAtWaist(cv::Mat& mask, const cv::Rect& roi, int from_row, double width_p
   std::vector<int> widths(roi.height, 0);
   for (int y = box.y; y < box.y + box.height; ++y) {
     const uint8_t* m = inside.ptr<uint8_t>(y);
-    int w = 0;
-    for (int x = box.x; x < box.x + box.width; ++x) w += m[x] == 255;
-    widths[y] = w;
+    int first = box.x + box.width, last = box.x - 1;
+    for (int x = box.x; x < box.x + box.width; ++x)
+      if (m[x] == 255) first = std::min(first, x), last = x;
+    widths[y] = std::max(0, last - first + 1);
   }
   const int from = std::max(box.y, from_row), to = box.y + box.height - 1;
   const int reach = std::max(3, cvRound(width_px));

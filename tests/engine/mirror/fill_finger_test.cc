@@ -75,6 +75,35 @@ TEST(FillFinger, WritesTheAreaIntoTheCallersBufferWhenGivenOne) {
   EXPECT_EQ(buffer[0], 9);  // nothing written before the view
 }
 
+// A finger touching the glass meets its reflection: two rounded ends of the
+// same colour joined at a point. The area is cut at that waist, its tip the
+// finger's end.
+TEST(FillFinger, AFingerTouchingItsReflectionIsCutAtTheWaist) {
+  Window w;
+  const cv::Scalar skin(60, 70, 160);
+  cv::rectangle(w.image, cv::Point(38, 0), cv::Point(62, 68), skin, cv::FILLED);
+  cv::circle(w.image, cv::Point(50, 68), 12, skin, cv::FILLED, cv::LINE_8);  // the finger's end, lowest row 80
+  cv::circle(w.image, cv::Point(50, 93), 12, skin, cv::FILLED, cv::LINE_8);  // its reflection's, from row 81
+  w.Finish();
+  auto fill = FillCorridor(w);
+  ASSERT_TRUE(fill);
+  EXPECT_NEAR(fill->bottom.x, 50, 1.0);
+  EXPECT_NEAR(fill->bottom.y, 80.5, 1.5);
+}
+
+// An edge across the finger's rounded end that the area grows around (a
+// shading line or a crease, open at either side): few of those rows'
+// pixels are in the area, but its outline has no waist there, and the tip
+// stays at the finger's end.
+TEST(FillFinger, AnEdgeAcrossTheRoundedEndIsNoWaist) {
+  Window w = FingerOverBand();  // lowest point y = 90
+  cv::line(w.edges, cv::Point(42, 80), cv::Point(58, 80), cv::Scalar(255));  // the end spans x 39..61 in row 80
+  auto fill = FillCorridor(w);
+  ASSERT_TRUE(fill);
+  EXPECT_NEAR(fill->bottom.x, 50, 1.0);
+  EXPECT_NEAR(fill->bottom.y, 90.5, 0.5);
+}
+
 TEST(FillFinger, AFlatEndedBandIsNotARoundedEnd) {
   // A corridor over a band whose lower border is straight: the area ends flat.
   Window w;
