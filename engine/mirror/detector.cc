@@ -673,8 +673,20 @@ std::vector<Detection> OnePerFingertip(std::vector<Detection> detections, const 
     return p.x >= 0 && p.y >= 0 && p.x < area.cols && p.y < area.rows && area.at<uint8_t>(p) != 0;
   };
   std::vector<Detection> kept;
-  for (const auto& d : detections)
-    if (std::none_of(kept.begin(), kept.end(), [&](const Detection& k) { return same_finger(k, d); })) kept.push_back(d);
+  std::vector<double> sum_x;  // per kept tip: the columns of the same end through every window
+  std::vector<int> ends;
+  for (const auto& d : detections) {
+    bool same = false;
+    for (size_t i = 0; i < kept.size() && !same; ++i) {
+      if (!same_finger(kept[i], d)) continue;
+      same = true;
+      const Detection& k = kept[i];
+      if (k.tip_px.y - d.tip_px.y <= o.tip_merge_px && cv::norm(k.tip_px - d.tip_px) < 0.5 * std::max(k.width_px, d.width_px))
+        sum_x[i] += d.tip_px.x, ++ends[i];
+    }
+    if (!same) kept.push_back(d), sum_x.push_back(d.tip_px.x), ends.push_back(1);
+  }
+  for (size_t i = 0; i < kept.size(); ++i) kept[i].tip_px.x = sum_x[i] / ends[i];
   return kept;
 }
 

@@ -224,7 +224,10 @@ std::optional<double> AreaAxisSlope(const cv::Mat& area, double bottom_y, double
 // half a finger's width of one kept, or (tip_in_area_drops) inside a kept
 // one's area (areas[k.window], the window rois[k.window]'s fill mask): the
 // same finger's area stopped higher up by an edge across it (a band
-// behind meeting its outline) that the lower one's area grew past.
+// behind meeting its outline) that the lower one's area grew past. The
+// detections within half a width of a kept one whose tips lie at most
+// tip_merge_px higher are the same end seen through other corridors: the
+// kept tip's column is the mean of theirs and its own.
 std::vector<Detection> OnePerFingertip(std::vector<Detection> detections, const std::vector<cv::Rect>& rois,
                                        const std::vector<cv::Mat>& areas, const DetectorOptions& o);
 

@@ -77,6 +77,7 @@ struct DetectorOptions {
   double end_chord_widths = 0.1;       // the tip's column: the median middle of the area's rows from its lowest up this many widths (0: the lowest row's mean)
   double min_score = 0.35;             // detections below this confidence are dropped
   double tip_in_area_drops = 1;        // 1: a tip inside a lower tip's area is that finger's, stopped higher: dropped
+  double tip_merge_px = 2;             // one finger's tips whose lowest points lie this close in height are one tip, at their mean column (0: the lowest alone)
   double reflection_end_min_widths = 2.5; // a tip this many of another's widths down that one's reflection is the reflection's far end (0: off)
   double reflection_end_max_widths = 8;   // ... and at most this many
   double reflection_end_across_widths = 0.4;  // ... within this many widths of the reflection's axis

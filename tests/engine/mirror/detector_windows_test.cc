@@ -221,6 +221,34 @@ TEST(CameraDetectorWindows, AFingertipTheImageBorderCutsStaysWhereItsAreaEnds) {
   }
 }
 
+// One rounded end seen through three windows' corridors, each clipping it
+// differently: their lowest points lie within a pixel or two in height and a
+// few pixels apart across. The tip is their mean column, at the lowest; a tip
+// of the same finger stopped higher up is not averaged in, nor is another
+// finger's.
+TEST(OnePerFingertip, TheSameEndThroughSeveralWindowsIsTheirMeanColumn) {
+  auto tip = [](double x, double y) {
+    Detection d;
+    d.tip_px = {x, y};
+    d.width_px = 30;
+    return d;
+  };
+  const std::vector<cv::Rect> rois;
+  const std::vector<cv::Mat> areas;
+  const DetectorOptions o;
+  ASSERT_GE(o.tip_merge_px, 1.5);
+  auto kept = OnePerFingertip({tip(52, 199), tip(44, 200), tip(51, 198.5), tip(50, 190), tip(120, 200)}, rois, areas, o);
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_NEAR(kept[0].tip_px.x, (44 + 52 + 51) / 3.0, 1e-9);
+  EXPECT_EQ(kept[0].tip_px.y, 200);
+  EXPECT_EQ(kept[1].tip_px, cv::Point2d(120, 200));
+  DetectorOptions lowest = o;
+  lowest.tip_merge_px = 0;
+  kept = OnePerFingertip({tip(52, 199), tip(44, 200), tip(51, 198.5)}, rois, areas, lowest);
+  ASSERT_EQ(kept.size(), 1u);
+  EXPECT_EQ(kept[0].tip_px, cv::Point2d(44, 200));
+}
+
 TEST(OnePerFingertip, ATipInsideALowerTipsAreaIsThatFingers) {
   const std::vector<cv::Rect> rois = {cv::Rect(70, 60, 60, 100), cv::Rect(80, 50, 50, 90)};
   std::vector<cv::Mat> areas = {cv::Mat::zeros(rois[0].size(), CV_8U), cv::Mat::zeros(rois[1].size(), CV_8U)};
