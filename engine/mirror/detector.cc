@@ -401,10 +401,10 @@ bool CutAtWaist(cv::Mat& mask, const cv::Rect& roi, int from_row, double width_p
   std::vector<int> widths(roi.height, 0);
   for (int y = box.y; y < box.y + box.height; ++y) {
     const uint8_t* m = inside.ptr<uint8_t>(y);
-    int first = box.x + box.width, last = box.x - 1;
-    for (int x = box.x; x < box.x + box.width; ++x)
-      if (m[x] == 255) first = std::min(first, x), last = x;
-    widths[y] = std::max(0, last - first + 1);
+    int first = box.x, last = box.x + box.width - 1;  // in from either side: the area lies inside
+    while (first <= last && m[first] != 255) ++first;
+    while (last >= first && m[last] != 255) --last;
+    widths[y] = last - first + 1;
   }
   const int from = std::max(box.y, from_row), to = box.y + box.height - 1;
   const int reach = std::max(3, cvRound(width_px));
