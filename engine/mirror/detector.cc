@@ -681,7 +681,7 @@ std::vector<Detection> OnePerFingertip(std::vector<Detection> detections, const 
       if (!same_finger(kept[i], d)) continue;
       same = true;
       const Detection& k = kept[i];
-      if (k.tip_px.y - d.tip_px.y <= o.tip_merge_px && cv::norm(k.tip_px - d.tip_px) < 0.5 * std::max(k.width_px, d.width_px))
+      if (o.tip_merge_px > 0 && k.tip_px.y - d.tip_px.y <= o.tip_merge_px && cv::norm(k.tip_px - d.tip_px) < 0.5 * std::max(k.width_px, d.width_px))
         sum_x[i] += d.tip_px.x, ++ends[i];
     }
     if (!same) kept.push_back(d), sum_x.push_back(d.tip_px.x), ends.push_back(1);

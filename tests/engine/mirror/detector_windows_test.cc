@@ -244,9 +244,10 @@ TEST(OnePerFingertip, TheSameEndThroughSeveralWindowsIsTheirMeanColumn) {
   EXPECT_EQ(kept[1].tip_px, cv::Point2d(120, 200));
   DetectorOptions lowest = o;
   lowest.tip_merge_px = 0;
-  kept = OnePerFingertip({tip(52, 199), tip(44, 200), tip(51, 198.5)}, rois, areas, lowest);
+  kept = OnePerFingertip({tip(52, 199), tip(44, 200), tip(51, 198.5), tip(48, 200)}, rois, areas, lowest);
   ASSERT_EQ(kept.size(), 1u);
-  EXPECT_EQ(kept[0].tip_px, cv::Point2d(44, 200));
+  EXPECT_EQ(kept[0].tip_px.y, 200);
+  EXPECT_TRUE(kept[0].tip_px.x == 44 || kept[0].tip_px.x == 48) << "one of the lowest, not a mean";
 }
 
 TEST(OnePerFingertip, ATipInsideALowerTipsAreaIsThatFingers) {
