@@ -663,9 +663,13 @@ std::vector<Detection> OnePerFingertip(std::vector<Detection> detections, const 
   // same finger stopped higher up (at a shading edge, a band behind) is not.
   std::sort(detections.begin(), detections.end(),
             [](const Detection& a, const Detection& b) { return a.tip_px.y > b.tip_px.y; });
-  // Whether d, higher, is the finger kept as k.
+  // Whether d, higher, is the same tip as k (within half a width), or the
+  // finger kept as k.
+  auto near = [](const Detection& k, const Detection& d) {
+    return cv::norm(k.tip_px - d.tip_px) < 0.5 * std::max(k.width_px, d.width_px);
+  };
   auto same_finger = [&](const Detection& k, const Detection& d) {
-    if (cv::norm(k.tip_px - d.tip_px) < 0.5 * std::max(k.width_px, d.width_px)) return true;
+    if (near(k, d)) return true;
     const size_t w = static_cast<size_t>(k.window);  // k.window < 0: no area (wraps past the sizes)
     if (o.tip_in_area_drops <= 0.5 || w >= areas.size() || w >= rois.size()) return false;
     const cv::Mat& area = areas[w];
@@ -676,15 +680,13 @@ std::vector<Detection> OnePerFingertip(std::vector<Detection> detections, const 
   std::vector<double> sum_x;  // per kept tip: the columns of the same end through every window
   std::vector<int> ends;
   for (const auto& d : detections) {
-    bool same = false;
-    for (size_t i = 0; i < kept.size() && !same; ++i) {
-      if (!same_finger(kept[i], d)) continue;
-      same = true;
-      const Detection& k = kept[i];
-      if (o.tip_merge_px > 0 && k.tip_px.y - d.tip_px.y <= o.tip_merge_px && cv::norm(k.tip_px - d.tip_px) < 0.5 * std::max(k.width_px, d.width_px))
-        sum_x[i] += d.tip_px.x, ++ends[i];
+    const auto k = std::find_if(kept.begin(), kept.end(), [&](const Detection& k) { return same_finger(k, d); });
+    if (k == kept.end()) {
+      kept.push_back(d), sum_x.push_back(d.tip_px.x), ends.push_back(1);
+      continue;
     }
-    if (!same) kept.push_back(d), sum_x.push_back(d.tip_px.x), ends.push_back(1);
+    const size_t i = static_cast<size_t>(k - kept.begin());
+    if (o.tip_merge_px > 0 && k->tip_px.y - d.tip_px.y <= o.tip_merge_px && near(*k, d)) sum_x[i] += d.tip_px.x, ++ends[i];
   }
   for (size_t i = 0; i < kept.size(); ++i) kept[i].tip_px.x = sum_x[i] / ends[i];
   return kept;
