@@ -680,6 +680,7 @@ std::vector<Detection> OnePerFingertip(std::vector<Detection> detections, const 
   std::vector<double> sum_x;  // per kept tip: the columns of the same end through every window
   std::vector<int> ends;
   for (const auto& d : detections) {
+    if (d.slant_inset) continue;  // below
     const auto k = std::find_if(kept.begin(), kept.end(), [&](const Detection& k) { return same_finger(k, d); });
     if (k == kept.end()) {
       kept.push_back(d), sum_x.push_back(d.tip_px.x), ends.push_back(1);
@@ -689,6 +690,13 @@ std::vector<Detection> OnePerFingertip(std::vector<Detection> detections, const 
     if (o.tip_merge_px > 0 && k->tip_px.y - d.tip_px.y <= o.tip_merge_px && near(*k, d)) sum_x[i] += d.tip_px.x, ++ends[i];
   }
   for (size_t i = 0; i < kept.size(); ++i) kept[i].tip_px.x = sum_x[i] / ends[i];
+  // A tip that passed the inset test only by its finger's slant lies near
+  // an edge, as a corner of a band behind does: it counts only where no
+  // other tip of the same finger does, and moves none (half of them were
+  // corners; merged into the others' mean they pulled it 0.5 px off).
+  for (const auto& d : detections)
+    if (d.slant_inset && std::none_of(kept.begin(), kept.end(), [&](const Detection& k) { return same_finger(k, d); }))
+      kept.push_back(d);
   return kept;
 }
 
@@ -1630,7 +1638,20 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     // A rounded end's lowest point lies between the edges; a corner where
     // one edge meets a background band lies on that edge.
     const double inset = std::min(fill->bottom.x - left.X(fill->bottom.y), right.X(fill->bottom.y) - fill->bottom.x);
-    if (inset < options_.min_tip_inset_fraction * width_px) continue;
+    // A finger slanting at t from the image's vertical: the lowest point of
+    // its rounded end (radius r) lies r (1 - sin t) inside its lower edge
+    // across it, (1 - sin t) / 2 of the width between its edges along a row.
+    // Its slant is its edges' or its area's midline's, the nearer upright:
+    // a slanted corridor over an upright area is no slanted finger.
+    const bool slant_inset = inset < options_.min_tip_inset_fraction * width_px;
+    if (slant_inset) {
+      if (options_.slant_inset_share <= 0) continue;
+      double slope = std::abs(0.5 * (left.m + right.m));
+      const auto axis = AreaAxisSlope(fill->mask, fill->bottom.y - roi.y, width_px, std::max(1.0, options_.axis_widths));
+      slope = std::min(slope, axis ? std::abs(*axis) : 0.0);
+      const double slanted_inset = 0.5 * (1 - std::sin(std::atan(slope)));
+      if (inset < options_.slant_inset_share * slanted_inset * width_px) continue;
+    }
     outcome = WindowOutcome::kBackground;
     // One edge seen: the area must run along it (the scene behind, grown
     // from the guessed side, ends elsewhere). The edge is the low-resolution
@@ -1691,6 +1712,7 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     d.tip_px = tip;
     d.window = static_cast<int>(st.rois.size()) - 1;
     d.width_px = width_px;
+    d.slant_inset = slant_inset;
     const double pair_cost = finger.from_cup || finger.unreflected || finger.from_track ? 1.0
                                              : st.low_pairs[finger.left_pair].cost + st.low_pairs[finger.right_pair].cost;
     // A finger fills the corridor between its edges.

@@ -39,6 +39,7 @@ struct Detection {
   double width_px = 0;       // finger width at the tip
   int left_pair = -1, right_pair = -1;  // indices into DetectorStages::low_pairs
   int window = -1;           // index into DetectorStages::rois / low_fingers
+  bool slant_inset = false;  // its tip passed the inset test only by its finger's slant (slant_inset_share)
 };
 
 // kWindows: the low-resolution fingers (paired, single-edge, unreflected,

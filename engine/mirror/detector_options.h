@@ -57,6 +57,7 @@ struct DetectorOptions {
   double max_cap_of_widest = 0.85;     // a tenth of its own widest row above its lowest point, at most this of that row (flat upright ends; 1: off)
   double flat_cup_rise = 0.6;          // ... unless the area fills its corridor and the window's edges show a rounded end under it, rising this much of the width a width along (0: off)
   double min_tip_inset_fraction = 0.1; // the tip lies at least this fraction of the finger's width inside its edges
+  double slant_inset_share = 0.3;      // ... or, for a slanted finger, this share of the inset its slant leaves a rounded end's lowest point, (1 - sin tilt) / 2 (0: off)
   double min_edge_support = 0.4;       // a single edge's finger: of its area's rows beside the edge, this fraction run along it
   double min_change_grey = 2.5;        // the finger's area differs on average this much from the background
   double change_warmup_frames = 10;    // ... once the background has been learned over this many frames (before, it is the first frame, hands and all)

@@ -221,6 +221,62 @@ TEST(CameraDetectorWindows, AFingertipTheImageBorderCutsStaysWhereItsAreaEnds) {
   }
 }
 
+// A finger slanting 49 deg from the image's vertical, hovering just over
+// the glass against a plain wall: the lowest point of its rounded end lies
+// r (1 - sin 49 deg) inside its lower edge, 0.12 of the width between its
+// edges along a row. With the inset test asking 0.15 of the width, only the
+// slant's share keeps it. (At the default 0.1 a drawn finger's edges are
+// exact enough to pass; a rendered one's, a pixel off, often are not, and
+// past 53 deg no edge that slanted makes a window.)
+TEST(CameraDetectorWindows, ASlantedFingersTipNearItsLowerEdgeIsFoundByItsSlant) {
+  sim::Rig rig = sim::MakeRig(sim::RigOptions{});
+  MirrorGeometry g(rig.cameras[0], rig.display);
+  const cv::Point3d foot(0.45 * rig.display.width_mm, 0.3 * rig.display.height_mm, 0);
+  const cv::Point2d p = g.camera().Project(foot);
+  const double ppm = g.PxPerMm(foot);
+  const double r = 7 * ppm, tilt = 49 * CV_PI / 180;
+  const cv::Point2d centre(p.x, p.y - 4 - r);  // the end's circle, its lowest point 4 px above the glass's image
+  const cv::Point2d lowest = centre + cv::Point2d(0, r);
+  cv::Mat image(480, 640, CV_8UC3, cv::Scalar(75, 80, 85));  // the glass
+  const cv::Scalar wall(120, 120, 120), skin(90, 110, 170);
+  cv::rectangle(image, cv::Point(0, 0), cv::Point(639, cvRound(p.y)), wall, cv::FILLED);
+  // The finger runs up to the left from its end, pointing down to the right.
+  const cv::Point2d up(-std::sin(tilt), -std::cos(tilt));
+  const cv::Point2d across(std::cos(tilt), -std::sin(tilt));
+  const cv::Point2d knuckle = centre + 12 * r * up;
+  std::vector<cv::Point> body = {centre + r * across, knuckle + r * across, knuckle - r * across, centre - r * across};
+  for (cv::Point& q : body) q = cv::Point(cvRound(q.x), cvRound(q.y));
+  cv::fillConvexPoly(image, body, skin, cv::LINE_AA);
+  cv::circle(image, cv::Point(cvRound(centre.x), cvRound(centre.y)), cvRound(r), skin, cv::FILLED, cv::LINE_AA);
+  cv::Mat background(480, 640, CV_8UC3, cv::Scalar(75, 80, 85));
+  cv::rectangle(background, cv::Point(0, 0), cv::Point(639, cvRound(p.y)), wall, cv::FILLED);
+  for (double share : {0.3, 0.0}) {
+    DetectorOptions o;
+    o.min_tip_inset_fraction = 0.15;
+    o.slant_inset_share = share;
+    // Only the window of its two edges: one of its end alone (its rounded
+    // lower curve, an edge of the end's side) is upright or leans the other
+    // way, and its corridor puts the tip well inside.
+    o.curve_end_windows = 0;
+    o.lone_edge_windows = 0;
+    CameraDetector det(o, g);
+    for (int i = 0; i < 12; ++i) det.Process(background);  // the background learned
+    const DetectorStages& st = det.Process(image);
+    double nearest = 1e9;
+    bool by_slant = false;
+    for (const Detection& d : st.detections)
+      if (cv::norm(d.tip_px - lowest) < nearest) nearest = cv::norm(d.tip_px - lowest), by_slant = d.slant_inset;
+    std::printf("slant_inset_share %.1f: %zu detections, nearest %.2f px (by its slant: %d)\n", share,
+                st.detections.size(), nearest, by_slant);
+    if (share > 0) {
+      EXPECT_LT(nearest, 6) << "found, at its end";
+      EXPECT_TRUE(by_slant);
+    } else {
+      EXPECT_GT(nearest, 6) << "the inset test alone takes it for a corner";
+    }
+  }
+}
+
 // One rounded end seen through three windows' corridors, each clipping it
 // differently: their lowest points lie within a pixel or two in height and a
 // few pixels apart across. The tip is their mean column, at the lowest; a tip
@@ -248,6 +304,30 @@ TEST(OnePerFingertip, TheSameEndThroughSeveralWindowsIsTheirMeanColumn) {
   ASSERT_EQ(kept.size(), 1u);
   EXPECT_EQ(kept[0].tip_px.y, 200);
   EXPECT_TRUE(kept[0].tip_px.x == 44 || kept[0].tip_px.x == 48) << "one of the lowest, not a mean";
+}
+
+// A tip that passed the inset test only by its finger's slant (near an
+// edge, as a band's corner is too) counts only where no other tip of the
+// same finger does: it neither moves nor replaces one, even lower down.
+TEST(OnePerFingertip, ATipFoundOnlyByItsSlantCountsWhereNoOtherOfItsFingerDoes) {
+  auto tip = [](double x, double y, bool slant = false) {
+    Detection d;
+    d.tip_px = {x, y};
+    d.width_px = 30;
+    d.slant_inset = slant;
+    return d;
+  };
+  const std::vector<cv::Rect> rois;
+  const std::vector<cv::Mat> areas;
+  const DetectorOptions o;
+  auto kept = OnePerFingertip({tip(56, 201, true), tip(50, 200), tip(120, 200, true)}, rois, areas, o);
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept[0].tip_px, cv::Point2d(50, 200)) << "not averaged with the slant's tip beside it, nor replaced by it";
+  EXPECT_FALSE(kept[0].slant_inset);
+  EXPECT_EQ(kept[1].tip_px, cv::Point2d(120, 200)) << "alone, it counts";
+  kept = OnePerFingertip({tip(56, 201, true), tip(58, 200.5, true)}, rois, areas, o);
+  ASSERT_EQ(kept.size(), 1u) << "one per fingertip among themselves too";
+  EXPECT_EQ(kept[0].tip_px, cv::Point2d(56, 201));
 }
 
 TEST(OnePerFingertip, ATipInsideALowerTipsAreaIsThatFingers) {
