@@ -810,16 +810,20 @@ void SkinMask(const cv::Mat& bgr, const DetectorOptions& o, cv::Mat& out) {
 }
 
 int SkinRunPx(const cv::Mat& bgr, cv::Point p, const cv::Mat& edges, cv::Point edges_origin, int limit_px,
-              const DetectorOptions& o) {
+              const DetectorOptions& o, const cv::Mat& dx) {
   CV_Assert(bgr.type() == CV_8UC3 && (edges.empty() || edges.type() == CV_8U));
+  CV_Assert(dx.empty() || (dx.type() == CV_16S && dx.size() == edges.size()));
   if (p.y < 0 || p.y >= bgr.rows) return 0;
   const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(p.y);
   const int ey = p.y - edges_origin.y;
-  const uint8_t* erow = !edges.empty() && ey >= 0 && ey < edges.rows ? edges.ptr<uint8_t>(ey) : nullptr;
+  const bool in_edges = !edges.empty() && ey >= 0 && ey < edges.rows;
+  const uint8_t* erow = in_edges ? edges.ptr<uint8_t>(ey) : nullptr;
+  const int16_t* dxrow = in_edges && !dx.empty() && o.end_run_edge_grey > 0 ? dx.ptr<int16_t>(ey) : nullptr;
+  const int min_dx = cvCeil(o.end_run_edge_grey * kSobelPerGrey);
   auto free = [&](int x) {
     if (x < 0 || x >= bgr.cols) return false;
     const int ex = x - edges_origin.x;
-    if (erow && ex >= 0 && ex < edges.cols && erow[ex]) return false;
+    if (erow && ex >= 0 && ex < edges.cols && erow[ex] && (!dxrow || std::abs(dxrow[ex]) >= min_dx)) return false;
     return IsSkinColour<float>(row[x][0], row[x][1], row[x][2], o);
   };
   if (!free(p.x)) return 0;
@@ -1679,7 +1683,10 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     if (window.channels() == 3 && options_.max_end_width_fraction > 0) {
       const cv::Point above(cvRound(fill->bottom.x), cvRound(fill->bottom.y - 0.25 * width_px));
       const int limit = cvCeil(options_.max_end_width_fraction * width_px);
-      if (SkinRunPx(image, above, edges, roi.tl(), limit, options_) > options_.max_end_width_fraction * width_px) continue;
+      // Shading lines across a fist's rounded side, along which its skin
+      // stays, do not stop the run (end_run_edge_grey); the dark gap between
+      // two fingers does.
+      if (SkinRunPx(image, above, edges, roi.tl(), limit, options_, dx) > options_.max_end_width_fraction * width_px) continue;
     }
     outcome = WindowOutcome::kLowScore;
     cv::Point2d tip = fill->bottom;

@@ -92,8 +92,11 @@ bool SkinNear(const cv::Mat& bgr, cv::Point p, const DetectorOptions& o);
 // (IsSkinColour<float>) and not on an edge of `edges` (CV_8U, placed at
 // `edges_origin`; outside it only the colour counts), at most limit_px to
 // each side of p: its length in pixels, 0 when p itself is not such a pixel.
+// With `dx` (CV_16S, the horizontal Sobel 3x3 gradient over the same pixels
+// as `edges`, 4 per grey level), an edge stops the run only where |dx| is at
+// least o.end_run_edge_grey grey levels (all edges when that is 0).
 int SkinRunPx(const cv::Mat& bgr, cv::Point p, const cv::Mat& edges, cv::Point edges_origin, int limit_px,
-              const DetectorOptions& o);
+              const DetectorOptions& o, const cv::Mat& dx = cv::Mat());
 
 // What became of one high-resolution window (why it gave no tip).
 // No area: its seed lay on an edge, off skin or outside the window; it grew

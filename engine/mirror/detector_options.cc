@@ -51,6 +51,7 @@ const DetectorOptionInfo kTable[] = {
     {"min_change_grey", "grey", "The finger's area differs on average at least this much from the background (it is not the scene behind)", &O::min_change_grey, 0, 128},
     {"change_warmup_frames", "frames", "... tested only once the background has been learned over this many frames: until then it is the first frame, with the hands that were over the glass then", &O::change_warmup_frames, 0, 1000},
     {"max_end_width_fraction", "ratio", "A quarter of its width above its rounded end, the skin across a finger (up to an edge or a pixel that is not skin) spans at most this many of its widths: the round end of a fist, a palm or a knuckle, also skin, is much wider (colour cameras; 0: off)", &O::max_end_width_fraction, 0, 10},
+    {"end_run_edge_grey", "grey/px", "... that run stops at a Canny edge only where the brightness changes along the run by at least this much a pixel (|dI/dx|): a shading line across a fist's rounded side, along which its skin stays, does not stop it, the dark gap between two fingers does (0: every edge)", &O::end_run_edge_grey, 0, 64},
     {"min_skin_r", "r", "The finger's area is skin: its mean normalised red R/(R+G+B) is at least this (colour cameras; 0 and 1: off)", &O::min_skin_r, 0, 1},
     {"max_skin_r", "r", "... and at most this", &O::max_skin_r, 0, 1},
     {"min_skin_g", "g", "... and its mean normalised green G/(R+G+B) at least this", &O::min_skin_g, 0, 1},

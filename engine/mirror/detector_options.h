@@ -62,6 +62,7 @@ struct DetectorOptions {
   double min_change_grey = 2.5;        // the finger's area differs on average this much from the background
   double change_warmup_frames = 10;    // ... once the background has been learned over this many frames (before, it is the first frame, hands and all)
   double max_end_width_fraction = 2;  // a quarter width above its end a finger's skin spans at most this many widths (0: off)
+  double end_run_edge_grey = 6;        // ... that run stops at an edge only where the brightness changes along it this much a pixel (0: every edge)
   // Skin: the finger's area's mean normalised chromaticity r = R/(R+G+B),
   // g = G/(R+G+B) lies in these ranges (colour cameras only). Defaults: r is
   // the box plot (stretch 1.5) of the UCI skin set's 50,859 skin pixels; g's

@@ -397,6 +397,19 @@ TEST(SkinRunPx, CountsSkinAcrossARowUpToAnEdgeNonSkinOrTheLimit) {
   EXPECT_EQ(SkinRunPx(image, {30, 4}, edges, {25, 0}, 100, o), 40) << "another row";
   // Skin running to the image border stops there.
   EXPECT_EQ(SkinRunPx(image(cv::Rect(30, 0, 70, 10)), {5, 5}, none, {0, 0}, 100, o), 30);
+  // With the gradient along the run: an edge where the brightness changes
+  // along it by less than end_run_edge_grey a pixel (a shading line the run
+  // crosses, or runs along) does not stop it; a stronger one does.
+  ASSERT_GT(o.end_run_edge_grey, 2);
+  cv::Mat dx(10, 30, CV_16S, cv::Scalar(0));
+  dx.at<int16_t>(5, 15) = static_cast<int16_t>(4 * (o.end_run_edge_grey - 1));  // Sobel 3x3: 4 per grey level
+  EXPECT_EQ(SkinRunPx(image, {30, 5}, edges, {25, 0}, 100, o, dx), 40) << "a weak edge";
+  dx.at<int16_t>(5, 15) = static_cast<int16_t>(-4 * (o.end_run_edge_grey + 1));
+  EXPECT_EQ(SkinRunPx(image, {30, 5}, edges, {25, 0}, 100, o, dx), 20) << "a strong edge, either way";
+  dx.at<int16_t>(5, 15) = 0;
+  DetectorOptions every = o;
+  every.end_run_edge_grey = 0;
+  EXPECT_EQ(SkinRunPx(image, {30, 5}, edges, {25, 0}, 100, every, dx), 20) << "0: every edge stops it";
 }
 
 TEST(EndCutByBorder, AnAreaReachingTheImagesSideBorderInItsLowestRows) {
