@@ -1650,9 +1650,8 @@ void CameraDetector::HighRes(const cv::Mat& image) {
     const bool slant_inset = inset < options_.min_tip_inset_fraction * width_px;
     if (slant_inset) {
       if (options_.slant_inset_share <= 0) continue;
-      double slope = std::abs(0.5 * (left.m + right.m));
       const auto axis = AreaAxisSlope(fill->mask, fill->bottom.y - roi.y, width_px, std::max(1.0, options_.axis_widths));
-      slope = std::min(slope, axis ? std::abs(*axis) : 0.0);
+      const double slope = std::min(std::abs(0.5 * (left.m + right.m)), axis ? std::abs(*axis) : 0.0);
       const double slanted_inset = 0.5 * (1 - std::sin(std::atan(slope)));
       if (inset < options_.slant_inset_share * slanted_inset * width_px) continue;
     }

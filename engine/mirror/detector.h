@@ -231,7 +231,9 @@ std::optional<double> AreaAxisSlope(const cv::Mat& area, double bottom_y, double
 // behind meeting its outline) that the lower one's area grew past. The
 // detections within half a width of a kept one whose tips lie at most
 // tip_merge_px higher are the same end seen through other corridors: the
-// kept tip's column is the mean of theirs and its own.
+// kept tip's column is the mean of theirs and its own. Detections marked
+// slant_inset take part in none of this: each counts, after the others,
+// only where no kept tip is of its finger.
 std::vector<Detection> OnePerFingertip(std::vector<Detection> detections, const std::vector<cv::Rect>& rois,
                                        const std::vector<cv::Mat>& areas, const DetectorOptions& o);
 

@@ -237,9 +237,10 @@ TEST(CameraDetectorWindows, ASlantedFingersTipNearItsLowerEdgeIsFoundByItsSlant)
   const double r = 7 * ppm, tilt = 49 * CV_PI / 180;
   const cv::Point2d centre(p.x, p.y - 4 - r);  // the end's circle, its lowest point 4 px above the glass's image
   const cv::Point2d lowest = centre + cv::Point2d(0, r);
-  cv::Mat image(480, 640, CV_8UC3, cv::Scalar(75, 80, 85));  // the glass
+  cv::Mat background(480, 640, CV_8UC3, cv::Scalar(75, 80, 85));  // the glass
   const cv::Scalar wall(120, 120, 120), skin(90, 110, 170);
-  cv::rectangle(image, cv::Point(0, 0), cv::Point(639, cvRound(p.y)), wall, cv::FILLED);
+  cv::rectangle(background, cv::Point(0, 0), cv::Point(639, cvRound(p.y)), wall, cv::FILLED);
+  cv::Mat image = background.clone();
   // The finger runs up to the left from its end, pointing down to the right.
   const cv::Point2d up(-std::sin(tilt), -std::cos(tilt));
   const cv::Point2d across(std::cos(tilt), -std::sin(tilt));
@@ -248,8 +249,6 @@ TEST(CameraDetectorWindows, ASlantedFingersTipNearItsLowerEdgeIsFoundByItsSlant)
   for (cv::Point& q : body) q = cv::Point(cvRound(q.x), cvRound(q.y));
   cv::fillConvexPoly(image, body, skin, cv::LINE_AA);
   cv::circle(image, cv::Point(cvRound(centre.x), cvRound(centre.y)), cvRound(r), skin, cv::FILLED, cv::LINE_AA);
-  cv::Mat background(480, 640, CV_8UC3, cv::Scalar(75, 80, 85));
-  cv::rectangle(background, cv::Point(0, 0), cv::Point(639, cvRound(p.y)), wall, cv::FILLED);
   for (double share : {0.3, 0.0}) {
     DetectorOptions o;
     o.min_tip_inset_fraction = 0.15;
@@ -277,30 +276,33 @@ TEST(CameraDetectorWindows, ASlantedFingersTipNearItsLowerEdgeIsFoundByItsSlant)
   }
 }
 
+// A detection at (x, y) of a finger 30 px wide, with no window.
+Detection TipAt(double x, double y, bool slant_inset = false) {
+  Detection d;
+  d.tip_px = {x, y};
+  d.width_px = 30;
+  d.slant_inset = slant_inset;
+  return d;
+}
+
 // One rounded end seen through three windows' corridors, each clipping it
 // differently: their lowest points lie within a pixel or two in height and a
 // few pixels apart across. The tip is their mean column, at the lowest; a tip
 // of the same finger stopped higher up is not averaged in, nor is another
 // finger's.
 TEST(OnePerFingertip, TheSameEndThroughSeveralWindowsIsTheirMeanColumn) {
-  auto tip = [](double x, double y) {
-    Detection d;
-    d.tip_px = {x, y};
-    d.width_px = 30;
-    return d;
-  };
   const std::vector<cv::Rect> rois;
   const std::vector<cv::Mat> areas;
   const DetectorOptions o;
   ASSERT_GE(o.tip_merge_px, 1.5);
-  auto kept = OnePerFingertip({tip(52, 199), tip(44, 200), tip(51, 198.5), tip(50, 190), tip(120, 200)}, rois, areas, o);
+  auto kept = OnePerFingertip({TipAt(52, 199), TipAt(44, 200), TipAt(51, 198.5), TipAt(50, 190), TipAt(120, 200)}, rois, areas, o);
   ASSERT_EQ(kept.size(), 2u);
   EXPECT_NEAR(kept[0].tip_px.x, (44 + 52 + 51) / 3.0, 1e-9);
   EXPECT_EQ(kept[0].tip_px.y, 200);
   EXPECT_EQ(kept[1].tip_px, cv::Point2d(120, 200));
   DetectorOptions lowest = o;
   lowest.tip_merge_px = 0;
-  kept = OnePerFingertip({tip(52, 199), tip(44, 200), tip(51, 198.5), tip(48, 200)}, rois, areas, lowest);
+  kept = OnePerFingertip({TipAt(52, 199), TipAt(44, 200), TipAt(51, 198.5), TipAt(48, 200)}, rois, areas, lowest);
   ASSERT_EQ(kept.size(), 1u);
   EXPECT_EQ(kept[0].tip_px.y, 200);
   EXPECT_TRUE(kept[0].tip_px.x == 44 || kept[0].tip_px.x == 48) << "one of the lowest, not a mean";
@@ -310,22 +312,15 @@ TEST(OnePerFingertip, TheSameEndThroughSeveralWindowsIsTheirMeanColumn) {
 // edge, as a band's corner is too) counts only where no other tip of the
 // same finger does: it neither moves nor replaces one, even lower down.
 TEST(OnePerFingertip, ATipFoundOnlyByItsSlantCountsWhereNoOtherOfItsFingerDoes) {
-  auto tip = [](double x, double y, bool slant = false) {
-    Detection d;
-    d.tip_px = {x, y};
-    d.width_px = 30;
-    d.slant_inset = slant;
-    return d;
-  };
   const std::vector<cv::Rect> rois;
   const std::vector<cv::Mat> areas;
   const DetectorOptions o;
-  auto kept = OnePerFingertip({tip(56, 201, true), tip(50, 200), tip(120, 200, true)}, rois, areas, o);
+  auto kept = OnePerFingertip({TipAt(56, 201, true), TipAt(50, 200), TipAt(120, 200, true)}, rois, areas, o);
   ASSERT_EQ(kept.size(), 2u);
   EXPECT_EQ(kept[0].tip_px, cv::Point2d(50, 200)) << "not averaged with the slant's tip beside it, nor replaced by it";
   EXPECT_FALSE(kept[0].slant_inset);
   EXPECT_EQ(kept[1].tip_px, cv::Point2d(120, 200)) << "alone, it counts";
-  kept = OnePerFingertip({tip(56, 201, true), tip(58, 200.5, true)}, rois, areas, o);
+  kept = OnePerFingertip({TipAt(56, 201, true), TipAt(58, 200.5, true)}, rois, areas, o);
   ASSERT_EQ(kept.size(), 1u) << "one per fingertip among themselves too";
   EXPECT_EQ(kept[0].tip_px, cv::Point2d(56, 201));
 }
