@@ -46,5 +46,5 @@ mt_add_test(hand_test SOURCES engine/hand/skin_model_test.cc engine/hand/hand_tr
 add_executable(hand_bench bench/hand_bench.cc)
 target_link_libraries(hand_bench PRIVATE mt_hand mt_sim benchmark::benchmark)
 mt_target_defaults(hand_bench)
-mt_add_test(pipeline_test SOURCES engine/pipeline/settings_test.cc engine/pipeline/train_test.cc DEPS mt_pipeline mt_sim)
+mt_add_test(pipeline_test SOURCES engine/pipeline/settings_test.cc engine/pipeline/train_test.cc engine/pipeline/mirror_pipeline_test.cc DEPS mt_pipeline mt_sim)
 mt_add_test(track_test SOURCES engine/track/stack_test.cc engine/track/tracker_test.cc DEPS mt_track mt_sim)

@@ -100,16 +100,35 @@ void MirrorPipeline::Finish(MirrorFrameResult& r, std::chrono::steady_clock::tim
   const auto t2 = Clock::now();
   // The tips only one camera sees (no 3D fingertip used them): their sight
   // lines can carry a track on while the other cameras miss it.
+  // Each line's knuckle side is where the line through a point a little up
+  // the tip's image direction lies; a lone tip within 8 px of one last frame
+  // continues its run of frames.
   std::vector<track::SightLine> rays;
+  lone_.resize(n);
   for (size_t c = 0; c < n; ++c) {
     std::vector<char> used(views[c].size(), 0);
     for (const auto& f : r.fingertips)
       if (f.detection[c] >= 0) used[f.detection[c]] = 1;
     const cv::Vec3d centre = models_[c].CenterInDisplay();
-    for (size_t k = 0; k < views[c].size(); ++k)
-      if (!used[k]) rays.push_back({centre, models_[c].RayInDisplay(views[c][k].px)});
+    std::vector<std::pair<cv::Point2d, int>> lone;
+    for (size_t k = 0; k < views[c].size(); ++k) {
+      if (used[k]) continue;
+      const stereo::ViewDetection& d = views[c][k];
+      const double a = d.yaw_deg * CV_PI / 180;
+      const cv::Vec3d dir = models_[c].RayInDisplay(d.px),
+                      up = models_[c].RayInDisplay(d.px - 10 * cv::Point2d(std::cos(a), std::sin(a)));
+      const cv::Vec3d side = up - up.dot(dir) * dir;
+      int frames = 1;
+      for (const auto& [px, run] : lone_[c])
+        if (cv::norm(px - d.px) <= 8) frames = std::max(frames, run + 1);
+      lone.emplace_back(d.px, frames);
+      const double norm = cv::norm(side);
+      rays.push_back({centre, dir, norm > 1e-12 ? side / norm : cv::Vec3d(0, 0, 0), frames});
+    }
+    lone_[c] = std::move(lone);
   }
   r.tracks = tracker_.Update(r.time_s, r.fingertips, rays);
+  r.lone_tips = std::move(rays);
   const auto t3 = Clock::now();
   r.detect_ms = Ms(t0, t1);
   r.correspond_ms = Ms(t1, t2);

@@ -32,6 +32,9 @@ struct MirrorFrameResult {
   std::vector<std::vector<mirror::Detection>> detections;  // per camera
   std::vector<std::string> camera_errors;                  // per camera, "" when fine
   std::vector<stereo::Fingertip3d> fingertips;
+  // The sight lines of the tips no 3D fingertip used, camera by camera,
+  // each with its knuckle side and run of frames (the tracker's input).
+  std::vector<track::SightLine> lone_tips;
   std::vector<track::TrackedTip> tracks;
   double detect_ms = 0, correspond_ms = 0, track_ms = 0, total_ms = 0;
 };
@@ -59,6 +62,9 @@ class MirrorPipeline {
   DisplayGeometry display_;
   MirrorPipelineOptions options_;
   std::vector<std::unique_ptr<mirror::CameraDetector>> detectors_;
+  // Per camera: last frame's lone tips (no 3D fingertip used them), each with
+  // the frames in a row its camera has shown one there.
+  std::vector<std::vector<std::pair<cv::Point2d, int>>> lone_;
   track::FingertipTracker tracker_;
   MirrorFrameResult result_;
 };

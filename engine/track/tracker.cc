@@ -40,6 +40,9 @@ const TrackerOptionInfo kTable[] = {
     {"hand_rise_mm", "mm", "... and at least this much higher than its tip (a hand stands over the glass where its finger touches or hovers)", &O::hand_rise_mm, -100, 100},
     {"hand_min_hits", "frames", "... behind a track seen in 3D this many frames and this frame (its yaw settled),", &O::hand_min_hits, 0, 1000},
     {"hand_max_pitch_deg", "deg", "... whose finger points down into the glass at most this steeply (a steeper finger's hand stands above its tip, and its yaw says little)", &O::hand_max_pitch_deg, 0, 90},
+    {"lone_hand_side_mm", "mm", "No new track either, and a young one ends, where the hand of a tip only one camera sees may be. That tip lies somewhere on its sight line, and its finger in the plane of that line and the tip's image direction: the hand is within this of that plane, on the knuckle side, hand_behind_min_mm..hand_behind_max_mm over the glass from some point of the line and hand_rise_mm above it (0: off)", &O::lone_hand_side_mm, 0, 200},
+    {"lone_hand_frames", "frames", "... where the camera has shown that tip this many frames in a row (a false detection seldom stays)", &O::lone_hand_frames, 1, 100},
+    {"lone_hand_max_hits", "frames", "... and a young track is one seen in 3D fewer frames than this", &O::lone_hand_max_hits, 0, 1000},
     {"revive_max_s", "s", "A finger lost (hidden, missed) and found again within this long near where it was keeps its id: a new track, when first reported, takes the id of the nearest such lost track (0: off)", &O::revive_max_s, 0, 60},
     {"revive_gate_mm", "mm", "... if it appears within this distance of where that track was last seen, plus", &O::revive_gate_mm, 0, 200},
     {"revive_speed_mm_s", "mm/s", "... this much for each second it was gone (it moved while hidden),", &O::revive_speed_mm_s, 0, 2000},
@@ -311,8 +314,15 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
   // where, over the glass, and the hand stands higher than the tip. No
   // track starts there, and a young one there ends (the finger's yaw is
   // noisy: a ghost born while it pointed elsewhere is caught later).
+  // The same holds behind a tip only one camera sees (HandOfLoneTip), for
+  // a new track and one seen in 3D fewer than lone_hand_max_hits frames.
+  // self: the young track asked about (nullptr: a measurement, no track yet).
   auto in_hand = [&](const cv::Point3d& p, const Track* self) {
     if (options_.hand_behind_max_mm <= 0) return false;
+    if (!self || self->hits < options_.lone_hand_max_hits)
+      for (const SightLine& l : rays)
+        if (HandOfLoneTip(l, p)) return true;
+    if (self && self->hits >= options_.hand_min_hits) return false;
     for (const Track& t : tracks_) {
       if (&t == self || t.hits < options_.hand_min_hits || !t.tip.has_direction || t.tip.missed_frames > 0 ||
           t.single_view_frames > 0 || t.tip.pitch_deg > options_.hand_max_pitch_deg)
@@ -325,9 +335,14 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     }
     return false;
   };
-  for (size_t i = 0; i < tracks_.size(); ++i)
-    if (!merged[i] && tracks_[i].hits < options_.hand_min_hits && in_hand(tracks_[i].tip.position, &tracks_[i]))
-      merged[i] = 1, tracks_[i].tip.missed_frames = options_.max_missed_frames + 1;
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    Track& t = tracks_[i];
+    if (merged[i] || t.hits >= std::max(options_.hand_min_hits, options_.lone_hand_max_hits) || !in_hand(t.tip.position, &t))
+      continue;
+    merged[i] = 1, t.tip.missed_frames = options_.max_missed_frames + 1;
+    // Its id was out: the finger that comes back there should have it.
+    if (t.announced) lost_.push_back({t.tip.id, t.hits + t.id_hits, t.seen_at, t.seen_time_s});
+  }
   // End tracks missed too long (and the merged ones: one tip seen twice);
   // start new ones. An ended finger's id may come back (Revive).
   for (size_t i = 0; i < tracks_.size(); ++i) {
@@ -385,6 +400,27 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
     if (t.confirmed && t.tip.missed_frames <= report) out.push_back(t.tip);
   }
   return out;
+}
+
+bool FingertipTracker::HandOfLoneTip(const SightLine& l, const cv::Point3d& p) const {
+  const TrackerOptions& o = options_;
+  if (o.lone_hand_side_mm <= 0 || l.frames < o.lone_hand_frames || l.knuckle == cv::Vec3d(0, 0, 0) || l.dir[2] > -1e-6)
+    return false;
+  // p off the line (not the tip itself), on its knuckle side, near the finger's plane.
+  const cv::Vec3d v = cv::Vec3d(p.x, p.y, p.z) - l.origin;
+  if (v.dot(l.knuckle) < o.min_separation_mm || std::abs(v.dot(l.dir.cross(l.knuckle))) > o.lone_hand_side_mm) return false;
+  // The line from hand_rise_mm under p down to the glass: is some point of
+  // it hand_behind_min_mm..hand_behind_max_mm from p over the glass? (That
+  // distance is convex along the line: least at the clamped foot of p,
+  // most at an end.)
+  const double top = p.z - o.hand_rise_mm;
+  if (top < 0) return false;
+  const double s0 = std::max(0.0, (l.origin[2] - top) / -l.dir[2]), s1 = l.origin[2] / -l.dir[2];
+  if (s1 <= s0) return false;
+  const cv::Vec2d w(l.origin[0] - p.x, l.origin[1] - p.y), e(l.dir[0], l.dir[1]);
+  auto over = [&](double s) { return cv::norm(w + s * e); };
+  const double foot = std::clamp(-w.dot(e) / std::max(1e-12, e.dot(e)), s0, s1);
+  return over(foot) <= o.hand_behind_max_mm && std::max(over(s0), over(s1)) >= o.hand_behind_min_mm;
 }
 
 void FingertipTracker::Revive(double time_s) {

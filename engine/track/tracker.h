@@ -55,6 +55,9 @@ struct TrackerOptions {
   double hand_rise_mm = 8;         // ... and this much higher than its tip or more
   double hand_min_hits = 10;       // ... behind a track seen in 3D this many frames, and now,
   double hand_max_pitch_deg = 70;  // ... pointing down at most this steeply (a steeper finger's hand is above it)
+  double lone_hand_side_mm = 40;   // the same behind a tip only one camera sees: within this of the plane its finger lies in (0: off),
+  double lone_hand_frames = 3;     // ... where that camera has shown the tip this many frames in a row,
+  double lone_hand_max_hits = 5;   // ... ending young tracks seen in 3D fewer frames than this
   double revive_max_s = 10;       // a new track takes the id of one lost at most this long ago nearby (0: off)
   double revive_gate_mm = 20;     // ... lost this near its first position, plus
   double revive_speed_mm_s = 100; // ... this much per second it was gone,
@@ -83,6 +86,11 @@ struct TrackedTip {
 
 struct SightLine {
   cv::Vec3d origin, dir;  // display frame; dir unit
+  // Unit, at right angles to dir: the side of the line its finger's knuckle
+  // is on, from the tip's image direction (the plane of dir and this vector
+  // holds the finger). Zero: unknown.
+  cv::Vec3d knuckle{0, 0, 0};
+  int frames = 1;  // frames in a row its camera has shown a lone tip here
 };
 
 class FingertipTracker {
@@ -122,6 +130,9 @@ class FingertipTracker {
     cv::Point3d seen_at;
     double seen_time_s = 0;
   };
+  // Whether p stands where the hand of the tip only one camera sees along l
+  // may be (lone_hand_side_mm).
+  bool HandOfLoneTip(const SightLine& l, const cv::Point3d& p) const;
   // A new track, reported for the first time, takes the id of the nearest
   // track lost near where it appears (ended, or no longer reported).
   void Revive(double time_s);

@@ -632,6 +632,95 @@ TEST(FingertipTracker, AYoungTrackInAFingersHandEnds) {
   EXPECT_EQ(counts(off)[29], 2u);
 }
 
+// A fingertip only one camera sees makes no track, but its hand does: the
+// curled fingers behind it end round, and two other cameras see them (seeds
+// 61, 93 and 102: 40-50 false tracks each, 30 mm up, 65-100 mm behind a tip
+// one camera saw). The lone tip is on its sight line, its finger in the
+// plane of that line and its image direction; the hand on the knuckle side.
+// Here a camera at (-100, 150, 35) sees a touching tip at (300, 150, 0) whose
+// finger runs back along -y to its hand at (300, 60, 25).
+SightLine LoneTip(int frames) {
+  const cv::Vec3d centre(-100, 150, 35), tip(300, 150, 0), knuckle(300, 100, 12);
+  SightLine l;
+  l.origin = centre;
+  l.dir = cv::normalize(tip - centre);
+  const cv::Vec3d toward = knuckle - centre, side = toward - toward.dot(l.dir) * l.dir;
+  l.knuckle = cv::normalize(side);
+  l.frames = frames;
+  return l;
+}
+
+// Tracks reported at most, with the lone tip in view from frame 0 and a
+// two-view point at (x, y, z) from frame `from`.
+std::size_t MostTracksBesideALoneTip(TrackerOptions options, double x, double y, double z, int from = 0,
+                                     int lone_frames = 3) {
+  FingertipTracker tracker(options);
+  std::size_t most = 0;
+  for (int f = 0; f < 30; ++f) {
+    std::vector<stereo::Fingertip3d> m;
+    if (f >= from) m.push_back(Tip(x, y, z, -60));
+    std::vector<SightLine> rays;
+    if (f >= 10 || from == 0) rays.push_back(LoneTip(lone_frames));
+    most = std::max(most, tracker.Update(f / 30.0, m, rays).size());
+  }
+  return most;
+}
+
+TEST(FingertipTracker, NoTrackStartsInTheHandOfATipOnlyOneCameraSees) {
+  EXPECT_EQ(MostTracksBesideALoneTip({}, 300, 60, 25), 0u);   // its hand
+  EXPECT_EQ(MostTracksBesideALoneTip({}, 300, 240, 25), 1u);  // as far ahead, the other side of the line: another finger
+  EXPECT_EQ(MostTracksBesideALoneTip({}, 300, 60, 90), 1u);   // far above the finger's plane
+  EXPECT_EQ(MostTracksBesideALoneTip({}, 180, 150, 10.5), 1u);  // on the sight line: the lone tip itself, seen by two other cameras
+  EXPECT_EQ(MostTracksBesideALoneTip({}, 300, 60, 5), 1u);    // no higher than the line's points that far from it
+  // A lone tip its camera shows only now and then is as often no tip at all.
+  EXPECT_EQ(MostTracksBesideALoneTip({}, 300, 60, 25, 0, 2), 1u);
+  TrackerOptions off;
+  off.lone_hand_side_mm = 0;
+  EXPECT_EQ(MostTracksBesideALoneTip(off, 300, 60, 25), 1u);
+}
+
+TEST(FingertipTracker, OnlyAYoungTrackEndsInTheHandOfALoneTip) {
+  // The lone tip comes into view at frame 10: a track begun 2 frames
+  // before is young and ends, one seen in 3D 7 frames by then stays (the
+  // ghosts the rule ends were seen 1-4 frames; tracks it ended wrongly on
+  // the sessions, 9).
+  auto reported_at_end = [](int from) {
+    FingertipTracker tracker;
+    std::size_t n = 0;
+    for (int f = 0; f < 30; ++f) {
+      std::vector<stereo::Fingertip3d> m;
+      if (f >= from) m.push_back(Tip(300, 60, 25, -60));
+      std::vector<SightLine> rays;
+      if (f >= 10) rays.push_back(LoneTip(3));
+      n = tracker.Update(f / 30.0, m, rays).size();
+    }
+    return n;
+  };
+  EXPECT_EQ(reported_at_end(8), 0u);
+  EXPECT_EQ(reported_at_end(3), 1u);
+}
+
+// A young track that ends as a hand had its id out: a finger that comes
+// back there takes it again, rather than a new one.
+TEST(FingertipTracker, AYoungTrackEndedAsAHandGivesItsIdBack) {
+  FingertipTracker tracker;
+  int first = -1, later = -1;
+  for (int f = 0; f < 40; ++f) {
+    std::vector<stereo::Fingertip3d> m;
+    if ((f >= 8 && f < 12) || f >= 20) m.push_back(Tip(300, 60, 25, -60));
+    std::vector<SightLine> rays;
+    if (f >= 10 && f < 14) rays.push_back(LoneTip(3));
+    const auto out = tracker.Update(f / 30.0, m, rays);
+    if (f == 9 && out.size() == 1) first = out[0].id;
+    if (f == 11) {
+      EXPECT_TRUE(out.empty());
+    }
+    if (f == 30 && out.size() == 1) later = out[0].id;
+  }
+  ASSERT_GE(first, 0);
+  EXPECT_EQ(later, first);
+}
+
 // A view's image direction is sometimes far off (the window's edge another
 // finger's or the scene's): a measured direction far from the track's moves
 // it only a little, while a steady turn is followed.
