@@ -62,6 +62,19 @@ TEST(Settings, MissingSectionsAndNamesKeepDefaults) {
   EXPECT_EQ(s.detector.canny_low_grey, mirror::DetectorOptions{}.canny_low_grey);
 }
 
+// A file written by hand, without OpenCV's "%YAML:1.0" line (as the README
+// shows it), reads the same.
+TEST(Settings, AFileWithoutTheYamlDirectiveReads) {
+  auto dir = testing::TempDir();
+  testing::WriteText(dir / "plain.yaml", "tracker: { touch_mm: 5, hysteresis_mm: 2 }\nhand:\n  tip_angle_deg: 75\n");
+  const Settings s = ReadSettings((dir / "plain.yaml").string());
+  EXPECT_EQ(s.tracker.touch_mm, 5);
+  EXPECT_EQ(s.tracker.hysteresis_mm, 2);
+  EXPECT_EQ(s.hand.tip_angle_deg, 75);
+  testing::WriteText(dir / "empty.yaml", "\n");
+  EXPECT_EQ(ReadSettings((dir / "empty.yaml").string()).tracker.touch_mm, track::TrackerOptions{}.touch_mm);
+}
+
 TEST(Settings, BadFilesNameFileAndField) {
   auto dir = testing::TempDir();
   auto error_of = [&](const std::string& name, const std::string& text) {
