@@ -1,19 +1,11 @@
 #include "engine/io/settings_file.h"
 
-#include <fstream>
-#include <sstream>
-
 namespace mt {
 
 cv::FileStorage OpenSettingsFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open");
-  std::ostringstream text;
-  text << in.rdbuf();
   // OpenCV reads YAML only after its "%YAML:1.0" line; a hand-written file
   // (`tracker: { touch_mm: 5 }`) seldom has one, and means the same.
-  std::string yaml = text.str();
-  if (yaml.find_first_not_of(" \t\r\n") == std::string::npos) yaml.clear();
+  std::string yaml = ReadTextFile(path);
   if (yaml.rfind("%YAML", 0) != 0) yaml = "%YAML:1.0\n---\n" + yaml;
   cv::FileStorage fs;
   try {

@@ -337,8 +337,7 @@ std::vector<TrackedTip> FingertipTracker::Update(double time_s, const std::vecto
   };
   for (size_t i = 0; i < tracks_.size(); ++i) {
     Track& t = tracks_[i];
-    if (merged[i] || t.hits >= std::max(options_.hand_min_hits, options_.lone_hand_max_hits) || !in_hand(t.tip.position, &t))
-      continue;
+    if (merged[i] || !in_hand(t.tip.position, &t)) continue;
     merged[i] = 1, t.tip.missed_frames = options_.max_missed_frames + 1;
     // Its id was out: the finger that comes back there should have it.
     if (t.announced) lost_.push_back({t.tip.id, t.hits + t.id_hits, t.seen_at, t.seen_time_s});
